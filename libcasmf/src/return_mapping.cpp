@@ -1,0 +1,451 @@
+// Implicit (backward-Euler) return mapping of CASM-F on the reduced isotropic system, and its
+// consistent tangent by implicit differentiation of the same residual.
+//
+// Unknowns X = (p*/pref, q/pref, dlambda_m, dlambda_s). The deviatoric direction is that of the
+// trial deviator s_n + 2 G de, G the step's secant shear modulus, so that the strain enters the
+// residual only through z = (de_v, s_n:de, de:de, si). Residuals:
+//   r0 = (p - p_el(p_n, de_v - de_v^mp - de_v^sp)) / pref            elasticity, volumetric
+//   r1 = (q - (q_tr(G) - 3 G de_q^mp)) / pref                         elasticity, deviatoric
+//   r2 = F_R(p, q, pc(p0*_{n+1}, si), ps, R_{n+1})      or dlambda_m   LC consistency (if active)
+//   r3 = (s0_{n+1} - si) / (si + patm)                  or dlambda_s   SI consistency (if active)
+// Derivatives come from dual numbers, so the Jacobian and the tangent are exact for this
+// residual. The tangent: dX/dz = -J^-1 dr/dz, then sigma* = -p I + (q / q_tr) s_tr is
+// differentiated through z(eps).
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "casmf/dual.hpp"
+#include "casmf/integrate.hpp"
+#include "casmf/model/elasticity.hpp"
+#include "casmf/model/flow.hpp"
+#include "casmf/model/hardening.hpp"
+#include "casmf/model/yield.hpp"
+
+namespace casmf {
+
+namespace {
+
+using D4 = Dual<4>;
+using Mat4 = Eigen::Matrix<double, 4, 4>;
+using Vec4 = Eigen::Matrix<double, 4, 1>;
+
+struct Ctx {
+  const CasmfParams* P;
+  double pn, ss;            // p*_n and s_n:s_n
+  double z[4];              // de_v, s_n:de, de:de, si
+  double v, p0n, s0n, Rn;   // start-of-step specific volume and internal variables
+  double pref;              // stress scale of the residual
+  bool lc = false, si = false;  // active mechanisms
+};
+
+template <class S>
+struct Eval {
+  S r[4];
+  S p, q, G, qtr, p0, s0, R, dev_mp, deq_mp, dev_sp, pc;
+};
+
+template <class S>
+Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
+  const CasmfParams& P = *c.P;
+  const S& dev = z[0];
+  const S& b = z[1];
+  const S& cc = z[2];
+  const S& si = z[3];
+  const SaturationValue sv = P.sfcc.from_suction(value(si));
+  const S Sr = chain(sv.Sr, sv.dSr, si);
+  const S lam = lambda_si(si, P);
+  const S ps = P.kt * si;
+
+  Eval<S> e;
+  e.p = X[0] * c.pref;
+  e.q = X[1] * c.pref;
+  const S& dl = X[2];
+  const S& dls = X[3];
+  const S Pt = e.p + ps;
+  S m_v(0.0), m_q(0.0);
+  if (c.lc) {
+    const FlowDirection<S> f = lc_flow(e.q, Pt, P);
+    m_v = f.m_v;
+    m_q = f.m_q;
+  }
+  e.dev_mp = dl * m_v;
+  e.dev_sp = -dls;
+  const S eps_e = dev - e.dev_mp - e.dev_sp;
+  const ElasticStep<S> el = elastic_step(c.pn, eps_e, Sr, c.v, P);
+  e.G = P.shear_factor() * el.K_sec;
+  using std::sqrt;
+  S q2 = 1.5 * (c.ss + 4.0 * e.G * b + 4.0 * e.G * e.G * cc);
+  if (value(q2) < 0.0) q2 = S(0.0);
+  e.qtr = sqrt(q2);
+  e.deq_mp = S(0.0);
+  if (c.lc && value(e.qtr) > 0.0) {
+    const S cand = dl * m_q;
+    const S lim = e.qtr / (3.0 * e.G);  // the isotropic corner: q cannot pass through zero
+    e.deq_mp = value(cand) < value(lim) ? cand : lim;
+  }
+  e.r[0] = (e.p - el.p) / c.pref;
+  e.r[1] = (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
+  e.p0 = harden_p0(c.p0n, e.dev_sp, e.dev_mp, Sr, c.v, P);
+  e.s0 = harden_s0(c.s0n, e.dev_sp, e.dev_mp, Sr, lam, c.v, P);
+  e.R = P.subloading ? evolve_R(c.Rn, e.dev_mp, e.deq_mp, P) : S(1.0);
+  e.pc = preconsolidation_pc(e.p0, lam, P);
+  e.r[2] = c.lc ? yield_function(e.p, e.q, e.pc, ps, e.R, P) : dl;
+  e.r[3] = c.si ? (e.s0 - si) / (si + kAtmosphere) : dls;
+  return e;
+}
+
+double residual_norm(const Eval<D4>& e) {
+  double m = 0.0;
+  for (const D4& r : e.r) {
+    if (!std::isfinite(r.v)) return INFINITY;
+    m = std::max(m, std::abs(r.v));
+  }
+  return m;
+}
+
+Eval<D4> eval_seeded_X(const Ctx& c, const double* X) {
+  D4 Xd[4], zd[4];
+  for (int k = 0; k < 4; ++k) {
+    Xd[k] = D4::variable(X[k], k);
+    zd[k] = D4(c.z[k]);
+  }
+  return evaluate<D4>(c, Xd, zd);
+}
+
+Mat4 jacobian(const Eval<D4>& e) {
+  Mat4 J;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) J(i, j) = e.r[i].d[j];
+  return J;
+}
+
+// Newton with a backtracking line search that keeps P = p* + ps > 0 and the residual falling.
+bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Eval<D4>& E) {
+  const double ps = c.P->kt * c.z[3];
+  E = eval_seeded_X(c, X);
+  double rn = residual_norm(E);
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    if (rn < opt.tolerance) return true;
+    const Mat4 J = jacobian(E);
+    Vec4 rhs;
+    for (int i = 0; i < 4; ++i) rhs[i] = -E.r[i].v;
+    const Vec4 dX = J.partialPivLu().solve(rhs);
+    if (!dX.allFinite()) return false;
+    double alpha = 1.0;
+    bool accepted = false;
+    double Xn[4];
+    Eval<D4> En;
+    for (int ls = 0; ls < 20; ++ls) {
+      for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
+      if (Xn[0] * c.pref + ps > 0.0) {
+        En = eval_seeded_X(c, Xn);
+        const double rnn = residual_norm(En);
+        if (rnn < (1.0 - 1e-4 * alpha) * rn || rnn < opt.tolerance) {
+          rn = rnn;
+          accepted = true;
+          break;
+        }
+      }
+      alpha *= 0.5;
+    }
+    ++iters;
+    if (!accepted) return false;
+    for (int k = 0; k < 4; ++k) X[k] = Xn[k];
+    E = En;
+  }
+  return rn < opt.tolerance;
+}
+
+// Consistent tangent and suction sensitivity from the converged point.
+void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, const Vec6& de,
+             Mat6& C, Vec6& dsig_dsi) {
+  D4 Xc[4], zs[4];
+  for (int k = 0; k < 4; ++k) {
+    Xc[k] = D4(X[k]);
+    zs[k] = D4::variable(c.z[k], k);
+  }
+  const Eval<D4> Ez = evaluate<D4>(c, Xc, zs);
+  const Mat4 J = jacobian(Ex);
+  Mat4 Rz;
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 4; ++k) Rz(i, k) = Ez.r[i].d[k];
+  const Mat4 dXdz = -J.partialPivLu().solve(Rz);
+  auto total = [&](const D4& ox, const D4& oz) {
+    Vec4 g;
+    for (int k = 0; k < 4; ++k) {
+      g[k] = oz.d[k];
+      for (int j = 0; j < 4; ++j) g[k] += ox.d[j] * dXdz(j, k);
+    }
+    return g;
+  };
+  const Vec4 gp = total(Ex.p, Ez.p);
+  const Vec4 gq = total(Ex.q, Ez.q);
+  const Vec4 gG = total(Ex.G, Ez.G);
+  const Vec4 gqt = total(Ex.qtr, Ez.qtr);
+  const double G = Ez.G.v, q = Ez.q.v, qtr = Ez.qtr.v;
+  double ratio = 1.0;
+  Vec4 gratio = Vec4::Zero();
+  if (qtr > 0.0) {
+    ratio = q / qtr;
+    gratio = (gq - ratio * gqt) / qtr;
+  }
+  // dz/deps (4 x 6)
+  Eigen::Matrix<double, 4, 6> Z = Eigen::Matrix<double, 4, 6>::Zero();
+  for (int j = 0; j < 6; ++j) {
+    const double w = ddot_weight(j);
+    Z(0, j) = j < 3 ? -1.0 : 0.0;
+    Z(1, j) = w * sn[j];
+    Z(2, j) = 2.0 * w * de[j];
+  }
+  const Eigen::Matrix<double, 1, 6> dp = gp.transpose() * Z;
+  const Eigen::Matrix<double, 1, 6> dr = gratio.transpose() * Z;
+  const Eigen::Matrix<double, 1, 6> dG = gG.transpose() * Z;
+  const Vec6 str = sn + 2.0 * G * de;
+  const Vec6 I = identity6();
+  Mat6 Pdev = Mat6::Identity();
+  Pdev.topLeftCorner<3, 3>().array() -= 1.0 / 3.0;
+  C = -I * dp + str * dr + ratio * (2.0 * de * dG + 2.0 * G * Pdev);
+  dsig_dsi = -I * gp[3] + str * gratio[3] + ratio * 2.0 * de * gG[3];
+}
+
+bool finite_state(const MaterialState& s) {
+  return s.sig.allFinite() && std::isfinite(s.p0) && std::isfinite(s.s0) && std::isfinite(s.R) &&
+         std::isfinite(s.e);
+}
+
+}  // namespace
+
+const char* status_name(Status s) {
+  switch (s) {
+    case Status::elastic:
+      return "elastic";
+    case Status::plastic:
+      return "plastic";
+    case Status::substepped:
+      return "substepped";
+    case Status::apex:
+      return "apex";
+    case Status::failed:
+      return "failed";
+  }
+  return "?";
+}
+
+CasmfModel::CasmfModel(const CasmfParams& p) : p_(p) { p_.validate(); }
+
+double CasmfModel::pc(double p0, double si) const {
+  return preconsolidation_pc(p0, lambda_si(si, p_), p_);
+}
+
+double CasmfModel::ratio_through(const Vec6& sig, double p0, double si) const {
+  const double ps = p_.kt * si;
+  const double p = mean_pressure(sig);
+  if (p + ps <= 0.0) return INFINITY;
+  return subloading_ratio(p, deviatoric_q(sig), pc(p0, si), ps, p_);
+}
+
+MaterialState CasmfModel::initial_state(const Vec6& sig, double p0, double s0, double e,
+                                        double si) const {
+  MaterialState s;
+  s.sig = sig;
+  s.p0 = p0;
+  s.s0 = s0;
+  s.e = e;
+  if (!(p0 > 0.0)) throw ParameterError("initial.p0", "expected a positive p0* (Pa)");
+  if (!(e > 0.0)) throw ParameterError("initial.e0", "expected a positive void ratio (-)");
+  if (!(s0 >= 0.0)) throw ParameterError("initial.s0", "expected a non-negative s0 (Pa)");
+  const double R = ratio_through(sig, p0, si);
+  if (!std::isfinite(R))
+    throw ParameterError("initial", "the stress is in tension beyond ps = kt si (p* + ps <= 0)");
+  if (R > 1.0 + 1e-9)
+    throw ParameterError("initial", "the stress lies outside the reference yield surface (R = " +
+                                        std::to_string(R) + " > 1)");
+  s.R = std::min(R, 1.0);
+  return s;
+}
+
+StepResult CasmfModel::integrate(const MaterialState& n, const StepInput& in,
+                                 const IntegrateOptions& opt) const {
+  StepResult r = integrate_once(n, in, opt);
+  if (r.status != Status::failed) return r;
+  int iters = r.iterations;
+  for (int level = 1; level <= opt.max_substep_level; ++level) {
+    const int N = 1 << level;
+    MaterialState s = n;
+    StepResult rk;
+    bool ok = true;
+    for (int k = 0; k < N; ++k) {
+      const double a = double(k) / N, b = double(k + 1) / N;
+      StepInput sub;
+      sub.deps = in.deps / N;
+      sub.T_n = in.T_n + a * (in.T_np1 - in.T_n);
+      sub.T_np1 = in.T_n + b * (in.T_np1 - in.T_n);
+      sub.prescribed_suction = in.prescribed_suction;
+      sub.si_n = in.si_n + a * (in.si_np1 - in.si_n);
+      sub.si_np1 = in.si_n + b * (in.si_np1 - in.si_n);
+      rk = integrate_once(s, sub, opt);
+      iters += rk.iterations;
+      if (rk.status == Status::failed) {
+        ok = false;
+        break;
+      }
+      s = rk.state;
+    }
+    if (ok) {
+      // The tangent returned is the last sub-step's (an approximation of the step's tangent).
+      rk.status = Status::substepped;
+      rk.substeps = N;
+      rk.iterations = iters;
+      rk.step_factor = 1.0 / N;
+      return rk;
+    }
+  }
+  r.state = n;
+  r.iterations = iters;
+  r.status = Status::failed;
+  r.step_factor = 0.25;
+  return r;
+}
+
+StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& in,
+                                      const IntegrateOptions& opt) const {
+  const CasmfParams& P = p_;
+  StepResult out;
+  const double si1 = in.prescribed_suction ? in.si_np1 : P.sfcc.cc.suction(in.T_np1);
+  const double dsi_dT = in.prescribed_suction ? 0.0 : P.sfcc.cc.dsuction_dT(in.T_np1);
+  const double Sr1 = P.sfcc.from_suction(si1).Sr;
+  out.si = si1;
+  out.Sr = Sr1;
+  const double v = 1.0 + n.e;
+  const Vec6 I = identity6();
+  const Vec6 deps_m = in.deps - (P.alpha_T / 3.0) * (in.T_np1 - in.T_n) * I;
+  const Vec6 sn = deviator(n.sig);
+  const Vec6 de = deviator(deps_m);
+  const double pn = mean_pressure(n.sig);
+  const double ps = P.kt * si1;
+  const double lam = P.lambda_of(si1);
+
+  Ctx c;
+  c.P = &P;
+  c.pn = pn;
+  c.ss = ddot(sn, sn);
+  c.z[0] = volumetric_strain(deps_m);
+  c.z[1] = ddot(sn, de);
+  c.z[2] = ddot(de, de);
+  c.z[3] = si1;
+  c.v = v;
+  c.p0n = n.p0;
+  c.s0n = n.s0;
+  c.Rn = n.R;
+
+  // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
+  c.si = si1 > n.s0;
+  const double dls0 =
+      c.si ? (lam - P.kappa_s) / v * std::log((si1 + kAtmosphere) / (n.s0 + kAtmosphere)) : 0.0;
+  const double p0_tr = harden_p0(n.p0, -dls0, 0.0, Sr1, v, P);
+  const ElasticStep<double> el = elastic_step(pn, c.z[0] + dls0, Sr1, v, P);
+  const double G_tr = P.shear_factor() * el.K_sec;
+  const double q_tr =
+      std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G_tr * c.z[1] + 4.0 * G_tr * G_tr * c.z[2])));
+  const double pc_tr = pc(p0_tr, si1);
+  c.pref = std::max({std::abs(pn), std::abs(el.p), pc_tr + ps, P.p_min});
+
+  auto finish = [&](const double* X, const Eval<D4>& E, Status st) {
+    MaterialState& s = out.state;
+    s = n;
+    const double p = E.p.v, q = E.q.v, G = E.G.v, qtr = E.qtr.v;
+    const Vec6 str = sn + 2.0 * G * de;
+    s.sig = -p * I + (qtr > 0.0 ? (q / qtr) * str : str);
+    s.p0 = E.p0.v;
+    s.s0 = c.si ? si1 : E.s0.v;
+    s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
+    s.ev_p += E.dev_mp.v + E.dev_sp.v;
+    s.eq_p += E.deq_mp.v;
+    s.ev_sp += E.dev_sp.v;
+    out.pc = E.pc.v;
+    out.si_active = c.si;
+    out.status = st;
+    if (opt.tangent) {
+      tangent(c, X, E, sn, de, out.tangent, out.dsig_dsi);
+      out.dsig_dT = out.dsig_dsi * dsi_dT - out.tangent * ((P.alpha_T / 3.0) * I);
+    }
+    if (!finite_state(s) || !out.tangent.allFinite()) out.status = Status::failed;
+  };
+
+  // Tension beyond ps: return to the apex of the subloading surface (p* = -ps, q = 0).
+  if (!(el.p + ps > 1e-12 * c.pref)) {
+    MaterialState& s = out.state;
+    s = n;
+    const double eps_e = elastic_strain_to(pn, -ps, Sr1, v, P);
+    const ElasticStep<double> ea = elastic_step(pn, eps_e, Sr1, v, P);
+    const double G = P.shear_factor() * ea.K_sec;
+    const double qt =
+        std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G * c.z[1] + 4.0 * G * G * c.z[2])));
+    const double dev_sp = -dls0;
+    const double dev_mp = c.z[0] - eps_e - dev_sp;
+    const double deq = qt / (3.0 * G);
+    s.sig = ps * I;
+    s.p0 = harden_p0(n.p0, dev_sp, dev_mp, Sr1, v, P);
+    s.s0 = c.si ? si1 : harden_s0(n.s0, dev_sp, dev_mp, Sr1, lam, v, P);
+    s.R = P.subloading ? evolve_R(n.R, dev_mp, deq, P) : 1.0;
+    s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
+    s.ev_p += dev_mp + dev_sp;
+    s.eq_p += deq;
+    s.ev_sp += dev_sp;
+    out.pc = pc(s.p0, si1);
+    out.si_active = c.si;
+    out.status = Status::apex;
+    out.tangent.setZero();
+    out.dsig_dsi = P.kt * I;
+    out.dsig_dT = out.dsig_dsi * dsi_dT;
+    out.step_factor = 0.5;
+    if (!finite_state(s)) out.status = Status::failed;
+    return out;
+  }
+
+  const double R_tr = subloading_ratio(el.p, q_tr, pc_tr, ps, P);
+  c.lc = P.subloading ? R_tr > n.R : R_tr > 1.0;
+  double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
+  Eval<D4> E;
+  if (!c.lc) {
+    E = eval_seeded_X(c, X);
+    finish(X, E, c.si ? Status::plastic : Status::elastic);
+    out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
+    out.step_factor = 2.0;
+    return out;
+  }
+
+  // LC plastic: Newton, with the SI mechanism switched on or off until the active set is
+  // consistent (multiplier >= 0, surface <= 0, complementarity).
+  int iters = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    if (!newton(c, X, opt, iters, E)) {
+      out.status = Status::failed;
+      out.iterations = iters;
+      return out;
+    }
+    if (c.si && X[3] < 0.0) {
+      c.si = false;
+      X[3] = 0.0;
+      continue;
+    }
+    if (!c.si && E.s0.v < si1) {
+      c.si = true;
+      continue;
+    }
+    break;
+  }
+  if (!(X[2] >= 0.0) || !(E.R.v > 0.0)) {
+    out.status = Status::failed;
+    out.iterations = iters;
+    return out;
+  }
+  finish(X, E, Status::plastic);
+  out.state.R = E.R.v;
+  out.iterations = iters;
+  out.step_factor = iters <= 4 ? 1.5 : (iters <= 8 ? 1.0 : 0.7);
+  return out;
+}
+
+}  // namespace casmf
