@@ -16,8 +16,7 @@ struct Partials {
   double F, Fp, Fq, Fp0, Fsi;  // yield function and its partials (R at its current value)
 };
 
-Partials yield_partials(const CasmfParams& P, double p, double q, double p0, double si,
-                        double R) {
+Partials yield_partials(const CasmfParams& P, double p, double q, double p0, double si, double R) {
   using D = Dual<4>;
   const D pd = D::variable(p, 0), qd = D::variable(q, 1), p0d = D::variable(p0, 2),
           sid = D::variable(si, 3);
@@ -64,9 +63,8 @@ RateIncrement rate_form(const CasmfParams& P, const MaterialState& s, double si,
   const double hp0 = s.p0 * v / (P.lambda0 - P.kappa);
   // d(ln rc F) / dR for the apex and literal forms: F_R = ... - ln(size)/ln rc.
   const double pc = preconsolidation_pc(s.p0, lam, P);
-  const double FR = P.subloading_form == SubloadingForm::apex
-                        ? -1.0 / (R * P.ln_rc())
-                        : -pc / ((R * pc + ps) * P.ln_rc());
+  const double FR = P.subloading_form == SubloadingForm::apex ? -1.0 / (R * P.ln_rc())
+                                                              : -pc / ((R * pc + ps) * P.ln_rc());
   const double hR = P.subloading ? (1.0 - R) * P.R0 * (std::abs(m_v) + m_q) : 0.0;
 
   auto dF = [&](double dl, double dls) {
@@ -106,14 +104,13 @@ RateIncrement rate_form(const CasmfParams& P, const MaterialState& s, double si,
   if (has_q) ds -= 2.0 * G * out.deq_mp * 1.5 * sdev / q;
   out.dsig = -dp * identity6() + ds;
   out.dp0 = hp0 * (Sr * out.dev_sp + out.dev_mp);
-  out.ds0 = si_on ? dsi
-                  : -(s.s0 + kAtmosphere) * v / (lam - P.kappa_s) *
-                        (out.dev_sp + Sr * out.dev_mp);
+  out.ds0 =
+      si_on ? dsi : -(s.s0 + kAtmosphere) * v / (lam - P.kappa_s) * (out.dev_sp + Sr * out.dev_mp);
   return out;
 }
 
-ExplicitResult integrate_explicit(const CasmfParams& P, const MaterialState& n,
-                                  const StepInput& in, const ExplicitOptions& opt) {
+ExplicitResult integrate_explicit(const CasmfParams& P, const MaterialState& n, const StepInput& in,
+                                  const ExplicitOptions& opt) {
   ExplicitResult res;
   const double si0 = in.prescribed_suction ? in.si_n : P.sfcc.cc.suction(in.T_n);
   const double si1 = in.prescribed_suction ? in.si_np1 : P.sfcc.cc.suction(in.T_np1);

@@ -17,7 +17,9 @@ std::string num(double x) {
 }
 }  // namespace
 
-double CasmfParams::ln_rc() const { return std::log(rc); }
+double CasmfParams::ln_rc() const {
+  return std::log(rc);
+}
 
 double CasmfParams::lambda_of(double si) const {
   return lambda0 * ((1.0 - r) * std::exp(-beta * si) + r);

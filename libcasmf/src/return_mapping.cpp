@@ -32,10 +32,10 @@ using Vec4 = Eigen::Matrix<double, 4, 1>;
 
 struct Ctx {
   const CasmfParams* P;
-  double pn, ss;            // p*_n and s_n:s_n
-  double z[4];              // de_v, s_n:de, de:de, si
-  double v, p0n, s0n, Rn;   // start-of-step specific volume and internal variables
-  double pref;              // stress scale of the residual
+  double pn, ss;                // p*_n and s_n:s_n
+  double z[4];                  // de_v, s_n:de, de:de, si
+  double v, p0n, s0n, Rn;       // start-of-step specific volume and internal variables
+  double pref;                  // stress scale of the residual
   bool lc = false, si = false;  // active mechanisms
 };
 
@@ -232,7 +232,9 @@ const char* status_name(Status s) {
   return "?";
 }
 
-CasmfModel::CasmfModel(const CasmfParams& p) : p_(p) { p_.validate(); }
+CasmfModel::CasmfModel(const CasmfParams& p) : p_(p) {
+  p_.validate();
+}
 
 double CasmfModel::pc(double p0, double si) const {
   return preconsolidation_pc(p0, lambda_si(si, p_), p_);

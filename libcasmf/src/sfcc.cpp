@@ -95,8 +95,8 @@ const char* FreezingCurve::name(SfccType t) {
 }
 
 bool FreezingCurve::parse(const std::string& s, SfccType& t) {
-  for (SfccType c : {SfccType::van_genuchten, SfccType::fixed, SfccType::exponential,
-                     SfccType::linear}) {
+  for (SfccType c :
+       {SfccType::van_genuchten, SfccType::fixed, SfccType::exponential, SfccType::linear}) {
     if (s == name(c)) {
       t = c;
       return true;

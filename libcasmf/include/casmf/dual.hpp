@@ -145,9 +145,13 @@ inline Dual<N> abs(const Dual<N>& x) {
 }
 
 // Uniform access so templated model code works for double and Dual alike.
-inline double value(double x) { return x; }
+inline double value(double x) {
+  return x;
+}
 // f(x) from a value and derivative computed elsewhere (a property function with its derivative).
-inline double chain(double f, double /*dfdx*/, double /*x*/) { return f; }
+inline double chain(double f, double /*dfdx*/, double /*x*/) {
+  return f;
+}
 template <int N>
 inline Dual<N> chain(double f, double dfdx, const Dual<N>& x) {
   return Dual<N>::chain(f, dfdx, x);

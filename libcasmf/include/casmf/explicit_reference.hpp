@@ -22,10 +22,10 @@ RateIncrement rate_form(const CasmfParams& P, const MaterialState& s, double si,
                         const Vec6& deps_m, double dsi);
 
 struct ExplicitOptions {
-  double tolerance = 1e-8;    // relative local error per sub-step
+  double tolerance = 1e-8;  // relative local error per sub-step
   long max_substeps = 2000000;
-  double ftol = 1e-9;         // yield-surface tolerance for elastic-plastic transitions
-  double min_dT = 1e-14;      // smallest pseudo-time step before giving up
+  double ftol = 1e-9;     // yield-surface tolerance for elastic-plastic transitions
+  double min_dT = 1e-14;  // smallest pseudo-time step before giving up
 };
 struct ExplicitResult {
   MaterialState state;
@@ -34,7 +34,7 @@ struct ExplicitResult {
   long substeps = 0;
   long rejected = 0;
 };
-ExplicitResult integrate_explicit(const CasmfParams& P, const MaterialState& n,
-                                  const StepInput& in, const ExplicitOptions& opt = {});
+ExplicitResult integrate_explicit(const CasmfParams& P, const MaterialState& n, const StepInput& in,
+                                  const ExplicitOptions& opt = {});
 
 }  // namespace casmf

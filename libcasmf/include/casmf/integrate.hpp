@@ -41,18 +41,18 @@ struct IntegrateOptions {
 };
 
 struct StepResult {
-  MaterialState state;          // at n+1 (equal to the state at n when status == failed)
-  Mat6 tangent = Mat6::Zero();  // d sigma*_{n+1} / d eps_{n+1}, tensor-component Voigt order
+  MaterialState state;           // at n+1 (equal to the state at n when status == failed)
+  Mat6 tangent = Mat6::Zero();   // d sigma*_{n+1} / d eps_{n+1}, tensor-component Voigt order
   Vec6 dsig_dsi = Vec6::Zero();  // d sigma*_{n+1} / d si_{n+1}, 1 (Pa per Pa)
   Vec6 dsig_dT = Vec6::Zero();   // d sigma*_{n+1} / d T_{n+1} at fixed total strain, Pa/K
-  double si = 0.0;              // suction at n+1, Pa
-  double Sr = 1.0;              // liquid saturation at n+1
-  double pc = 0.0;              // pc(si) at n+1, Pa
-  bool si_active = false;       // SI mechanism active in this step
+  double si = 0.0;               // suction at n+1, Pa
+  double Sr = 1.0;               // liquid saturation at n+1
+  double pc = 0.0;               // pc(si) at n+1, Pa
+  bool si_active = false;        // SI mechanism active in this step
   Status status = Status::elastic;
-  int iterations = 0;         // Newton iterations (all sub-steps)
-  int substeps = 1;           // sub-steps used
-  double step_factor = 1.0;   // proposed scaling of the next step size
+  int iterations = 0;        // Newton iterations (all sub-steps)
+  int substeps = 1;          // sub-steps used
+  double step_factor = 1.0;  // proposed scaling of the next step size
 };
 
 class CasmfModel {

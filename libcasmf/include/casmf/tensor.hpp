@@ -15,7 +15,9 @@ inline Vec6 identity6() {
   i << 1, 1, 1, 0, 0, 0;
   return i;
 }
-inline double trace(const Vec6& a) { return a[0] + a[1] + a[2]; }
+inline double trace(const Vec6& a) {
+  return a[0] + a[1] + a[2];
+}
 // Full double contraction a:b of the symmetric tensors (shear entries count twice).
 inline double ddot(const Vec6& a, const Vec6& b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + 2.0 * (a[3] * b[3] + a[4] * b[4] + a[5] * b[5]);
@@ -29,21 +31,27 @@ inline Vec6 deviator(const Vec6& a) {
   return s;
 }
 // Mean pressure, compression-positive: p = -tr(sigma)/3.
-inline double mean_pressure(const Vec6& sigma) { return -trace(sigma) / 3.0; }
+inline double mean_pressure(const Vec6& sigma) {
+  return -trace(sigma) / 3.0;
+}
 // Von Mises deviatoric stress q = sqrt(3/2 s:s).
 inline double deviatoric_q(const Vec6& sigma) {
   const Vec6 s = deviator(sigma);
   return std::sqrt(1.5 * ddot(s, s));
 }
 // Compression-positive volumetric strain eps_v = -tr(eps).
-inline double volumetric_strain(const Vec6& eps) { return -trace(eps); }
+inline double volumetric_strain(const Vec6& eps) {
+  return -trace(eps);
+}
 // Deviatoric strain eps_q = sqrt(2/3 e:e).
 inline double deviatoric_strain(const Vec6& eps) {
   const Vec6 e = deviator(eps);
   return std::sqrt(2.0 / 3.0 * ddot(e, e));
 }
 // Weight of component J in a:b (1 for normal, 2 for shear): d(a:b)/db_J = w_J a_J.
-inline double ddot_weight(int j) { return j < 3 ? 1.0 : 2.0; }
+inline double ddot_weight(int j) {
+  return j < 3 ? 1.0 : 2.0;
+}
 
 // Full 3x3 <-> Voigt conversions (used by rotation and objectivity checks).
 inline Eigen::Matrix3d to_matrix(const Vec6& a) {

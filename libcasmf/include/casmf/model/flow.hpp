@@ -13,7 +13,9 @@
 
 namespace casmf {
 
-inline double rowe_eta_cap(const CasmfParams& P) { return 0.9 * (9.0 + 3.0 * P.M) / (2.0 * P.M); }
+inline double rowe_eta_cap(const CasmfParams& P) {
+  return 0.9 * (9.0 + 3.0 * P.M) / (2.0 * P.M);
+}
 
 template <class S>
 struct FlowDirection {

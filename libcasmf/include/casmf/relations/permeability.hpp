@@ -4,7 +4,7 @@
 namespace casmf {
 
 struct PermeabilityValue {
-  double k = 0.0;      // hydraulic conductivity, m/s
+  double k = 0.0;       // hydraulic conductivity, m/s
   double dk_dSr = 0.0;  // m/s
   double dk_de = 0.0;   // m/s per unit void ratio
 };

@@ -12,8 +12,8 @@ namespace casmf {
 enum class SfccType { van_genuchten, fixed, exponential, linear };
 
 struct SaturationValue {
-  double Sr = 1.0;     // liquid saturation (-)
-  double dSr = 0.0;    // derivative with respect to the argument (1/Pa or 1/K)
+  double Sr = 1.0;   // liquid saturation (-)
+  double dSr = 0.0;  // derivative with respect to the argument (1/Pa or 1/K)
 };
 
 struct FreezingCurve {

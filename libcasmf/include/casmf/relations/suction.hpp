@@ -4,7 +4,7 @@
 
 namespace casmf {
 
-inline constexpr double kZeroCelsius = 273.15;  // K
+inline constexpr double kZeroCelsius = 273.15;   // K
 inline constexpr double kAtmosphere = 101325.0;  // Pa, patm of the SI hardening law
 
 struct ClausiusClapeyron {

@@ -9,16 +9,16 @@ enum class ConductivityMixing { geometric, arithmetic };
 
 struct ThermalProperties {
   double lambda_s = 2.0, lambda_l = 0.6, lambda_i = 2.22;  // W/m/K
-  double c_s = 837.0, c_l = 4190.0, c_i = 2095.0;           // J/kg/K
-  double rho_s = 2650.0, rho_l = 1000.0, rho_i = 917.0;     // kg/m^3
+  double c_s = 837.0, c_l = 4190.0, c_i = 2095.0;          // J/kg/K
+  double rho_s = 2650.0, rho_l = 1000.0, rho_i = 917.0;    // kg/m^3
   ConductivityMixing mixing = ConductivityMixing::geometric;
 
   // Effective conductivity at porosity n and liquid saturation Sr; dlambda/dSr in dl.
   double conductivity(double n, double Sr, double* dl = nullptr) const {
     const double Si = 1.0 - Sr;
     if (mixing == ConductivityMixing::geometric) {
-      const double lam = std::pow(lambda_s, 1.0 - n) * std::pow(lambda_l, n * Sr) *
-                         std::pow(lambda_i, n * Si);
+      const double lam =
+          std::pow(lambda_s, 1.0 - n) * std::pow(lambda_l, n * Sr) * std::pow(lambda_i, n * Si);
       if (dl) *dl = lam * n * (std::log(lambda_l) - std::log(lambda_i));
       return lam;
     }

@@ -1,0 +1,80 @@
+#include "cli.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+#ifndef CASMF_SOURCE_DATA_DIR
+#define CASMF_SOURCE_DATA_DIR "data"
+#endif
+
+namespace casmf::cli {
+
+Args parse(const std::vector<std::string>& argv, const std::set<std::string>& with_value,
+           const std::set<std::string>& flags) {
+  Args a;
+  for (size_t i = 0; i < argv.size(); ++i) {
+    const std::string& s = argv[i];
+    if (s.size() > 2 && s.rfind("--", 0) == 0) {
+      const std::string k = s.substr(2);
+      if (with_value.count(k)) {
+        if (i + 1 >= argv.size()) throw UsageError("option --" + k + " needs a value");
+        a.options[k] = argv[++i];
+      } else if (flags.count(k)) {
+        a.flags.insert(k);
+      } else {
+        throw UsageError("unknown option --" + k);
+      }
+    } else if (s.size() > 1 && s[0] == '-' && !(s[1] >= '0' && s[1] <= '9')) {
+      throw UsageError("unknown option " + s);
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+std::string default_out(const std::string& command, const std::string& input) {
+  return (std::filesystem::path("out") / command / std::filesystem::path(input).stem()).string();
+}
+
+std::map<std::string, Command>& commands() {
+  static std::map<std::string, Command> m;
+  return m;
+}
+CommandRegistrar::CommandRegistrar(Command c) {
+  commands()[c.name] = std::move(c);
+}
+
+std::map<std::string, Command>& bench_targets() {
+  static std::map<std::string, Command> m;
+  return m;
+}
+BenchRegistrar::BenchRegistrar(Command c) {
+  bench_targets()[c.name] = std::move(c);
+}
+
+std::vector<Case>& reproduce_cases() {
+  static std::vector<Case> v;
+  return v;
+}
+std::vector<Case>& verify_cases() {
+  static std::vector<Case> v;
+  return v;
+}
+ReproduceRegistrar::ReproduceRegistrar(Case c) {
+  reproduce_cases().push_back(std::move(c));
+}
+VerifyRegistrar::VerifyRegistrar(Case c) {
+  verify_cases().push_back(std::move(c));
+}
+
+std::string data_dir() {
+  if (const char* d = std::getenv("CASMF_DATA")) return d;
+  return CASMF_SOURCE_DATA_DIR;
+}
+
+std::vector<std::string> argv_strings(const std::vector<std::string>& argv) {
+  return argv;
+}
+
+}  // namespace casmf::cli

@@ -1,0 +1,176 @@
+// libcasmf on the command line: `casmf bench material` (integrations per second) and the
+// library demonstration case of `casmf reproduce` (implicit against explicit reference).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "casmf/explicit_reference.hpp"
+#include "casmf/integrate.hpp"
+#include "casmf/io/material.hpp"
+#include "casmf/io/output.hpp"
+#include "cli.hpp"
+
+namespace casmf::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Sample {
+  MaterialState s;
+  StepInput in;
+};
+
+// A strain-controlled history that visits elastic, LC-plastic and LC+SI-plastic steps.
+void build_samples(const CasmfModel& m, std::vector<Sample>& elastic, std::vector<Sample>& lc,
+                   std::vector<Sample>& lcsi) {
+  const double T0 = 273.15 - 3.0;
+  const double si0 = m.suction(T0);
+  MaterialState s = m.initial_state(-2e5 * identity6(), 0.65e6, 1.2e6 + si0, 1.21, si0);
+  Vec6 d;
+  for (int k = 0; k < 4000; ++k) {
+    StepInput in;
+    const double a = 2e-5 * (1.0 + 0.5 * std::sin(0.01 * k));
+    d << 0.3 * a, 0.3 * a, -a, 0.05 * a * std::cos(0.003 * k), 0.0, 0.0;
+    in.deps = d;
+    in.T_n = in.T_np1 = T0;
+    const StepResult r = m.integrate(s, in);
+    if (r.status == Status::plastic && !r.si_active) lc.push_back({s, in});
+    // the same state unloaded is elastic
+    StepInput un = in;
+    un.deps = -0.3 * d;
+    if (m.integrate(s, un).status == Status::elastic) elastic.push_back({s, un});
+    // cooling past s0 while loading activates the SI mechanism
+    StepInput cool = in;
+    const double Ts0 = m.params().sfcc.cc.temperature(s.s0);
+    cool.T_n = T0;
+    cool.T_np1 = std::min(T0, Ts0) - 0.01;
+    const StepResult rc = m.integrate(s, cool);
+    if (rc.status == Status::plastic && rc.si_active) lcsi.push_back({s, cool});
+    s = r.state;
+  }
+}
+
+struct Rate {
+  double per_second = 0, micro = 0, iters = 0;
+  size_t n = 0;
+};
+
+Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds) {
+  Rate r;
+  if (v.empty()) return r;
+  long calls = 0, iters = 0;
+  double sink = 0;
+  const auto t0 = Clock::now();
+  double el = 0;
+  while (el < seconds) {
+    for (const Sample& x : v) {
+      const StepResult res = m.integrate(x.s, x.in);
+      sink += res.tangent(0, 0);
+      iters += res.iterations;
+    }
+    calls += long(v.size());
+    el = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  if (sink == 12345.678) std::printf(" ");
+  r.per_second = calls / el;
+  r.micro = 1e6 * el / calls;
+  r.iters = double(iters) / calls;
+  r.n = v.size();
+  return r;
+}
+
+int bench_material(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "material", "seconds"}, {});
+  const std::string mat = a.option("material", data_dir() + "/params/table1.json");
+  const std::string out = a.option("out", "out/bench/material");
+  const double secs = std::stod(a.option("seconds", "1.0"));
+  const Material M = load_material(mat);
+  const CasmfModel m(M.params);
+  std::vector<Sample> el, lc, lcsi;
+  build_samples(m, el, lc, lcsi);
+  make_output_dir(out);
+  std::ostringstream csv;
+  csv << "step_kind,samples,integrations_per_second,microseconds_each,mean_newton_iterations\n";
+  std::printf("casmf bench material (%s), one thread, tangent included, tolerance 1e-10\n",
+              mat.c_str());
+  std::printf("%-16s %8s %16s %12s %12s\n", "step kind", "samples", "integrations/s", "us each",
+              "Newton its");
+  for (auto [name, set] : {std::pair<const char*, const std::vector<Sample>*>{"elastic", &el},
+                           {"lc_plastic", &lc},
+                           {"lc_si_plastic", &lcsi}}) {
+    const Rate r = time_set(m, *set, secs);
+    std::printf("%-16s %8zu %16.0f %12.3f %12.2f\n", name, r.n, r.per_second, r.micro, r.iters);
+    csv << name << "," << r.n << "," << r.per_second << "," << r.micro << "," << r.iters << "\n";
+  }
+  const std::string path = (std::filesystem::path(out) / "rates.csv").string();
+  write_file_atomic(path, csv.str());
+  std::printf("written %s\n", path.c_str());
+  return 0;
+}
+
+const BenchRegistrar bench_reg({"material", "bench material [--material FILE] [--seconds S]",
+                                "integrations per second of elastic, LC and LC+SI steps",
+                                bench_material});
+
+// Reproduce case: drained-like strain path with Table 1 at -3 degC, the implicit integrator at
+// several step counts against the explicit reference at a tight tolerance.
+std::vector<CaseRow> library_demo(const std::string& out_dir, bool quick) {
+  const Material M = load_material(data_dir() + "/params/table1.json");
+  const CasmfModel m(M.params);
+  const double T = 273.15 - 3.0;
+  const double si = m.suction(T);
+  const MaterialState s0 = m.initial_state(-1e5 * identity6(), 0.65e6, 1.2e6, 1.21, si);
+  Vec6 total;
+  total << 0.01, 0.01, -0.06, 0, 0, 0;  // compression with lateral expansion
+  auto run_implicit = [&](int n, double& secs) {
+    MaterialState s = s0;
+    StepInput in;
+    in.deps = total / n;
+    in.T_n = in.T_np1 = T;
+    const auto t0 = Clock::now();
+    for (int k = 0; k < n; ++k) s = m.integrate(s, in).state;
+    secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    return s;
+  };
+  StepInput all;
+  all.deps = total;
+  all.T_n = all.T_np1 = T;
+  ExplicitOptions eo;
+  eo.tolerance = quick ? 1e-8 : 1e-10;
+  const auto t0 = Clock::now();
+  const ExplicitResult ref = integrate_explicit(M.params, s0, all, eo);
+  const double tref = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<CaseRow> rows;
+  const double qref = deviatoric_q(ref.state.sig);
+  std::ostringstream csv;
+  csv << "increments,seconds,rel_error_q,rel_error_p\n";
+  for (int n : {10, 100, 1000}) {
+    double secs = 0;
+    const MaterialState s = run_implicit(n, secs);
+    const double eq = std::abs(deviatoric_q(s.sig) - qref) / qref;
+    const double ep = std::abs(mean_pressure(s.sig) - mean_pressure(ref.state.sig)) /
+                      mean_pressure(ref.state.sig);
+    csv << n << "," << secs << "," << eq << "," << ep << "\n";
+    CaseRow r;
+    r.name = "library: implicit " + std::to_string(n) + " steps vs explicit ref";
+    r.error = std::max(eq, ep);
+    r.tolerance = n == 10 ? 5e-2 : (n == 100 ? 5e-3 : 5e-4);
+    r.seconds = secs;
+    r.pass = ref.ok && r.error < r.tolerance;
+    r.note = "Table 1, -3 degC, ref " + std::to_string(ref.substeps) + " substeps in " +
+             std::to_string(tref) + " s";
+    rows.push_back(r);
+  }
+  make_output_dir(out_dir);
+  write_file_atomic((std::filesystem::path(out_dir) / "library_convergence.csv").string(),
+                    csv.str());
+  return rows;
+}
+
+const ReproduceRegistrar demo_reg({"library_demo", 10, library_demo});
+const VerifyRegistrar demo_ver({"library_demo", 10, library_demo});
+
+}  // namespace
+}  // namespace casmf::cli

@@ -1,0 +1,1 @@
+add_library(casmf_calibration INTERFACE)  # placeholder until the room has sources

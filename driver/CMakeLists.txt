@@ -1,0 +1,1 @@
+add_library(casmf_driver INTERFACE)  # placeholder until the room has sources

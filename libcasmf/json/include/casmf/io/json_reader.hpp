@@ -1,0 +1,45 @@
+// Checked access to JSON objects: every read names the file and the key path on failure, and
+// unknown keys are rejected, so that a misspelt key never silently takes a default.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "casmf/io/input_error.hpp"
+
+namespace casmf {
+
+class JsonReader {
+ public:
+  JsonReader(const nlohmann::json& j, std::string file, std::string prefix = "");
+  const nlohmann::json& json() const { return j_; }
+  const std::string& file() const { return file_; }
+  std::string key(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
+
+  bool has(const std::string& k) const;
+  // A number; `what` says what it is and its unit, e.g. "a pressure (Pa)".
+  double number(const std::string& k, const std::string& what) const;
+  double number(const std::string& k, const std::string& what, double fallback) const;
+  double positive(const std::string& k, const std::string& what) const;
+  int integer(const std::string& k, const std::string& what) const;
+  int integer(const std::string& k, const std::string& what, int fallback) const;
+  bool boolean(const std::string& k) const;
+  bool boolean(const std::string& k, bool fallback) const;
+  std::string string(const std::string& k, const std::string& what) const;
+  std::string string(const std::string& k, const std::string& what,
+                     const std::string& fallback) const;
+  JsonReader object(const std::string& k) const;
+  // Rejects keys not in `allowed`; a temperature key without unit suffix gets a hint.
+  void only(const std::set<std::string>& allowed) const;
+  [[noreturn]] void fail(const std::string& k, const std::string& what) const;
+
+ private:
+  const nlohmann::json& at(const std::string& k) const;
+  const nlohmann::json& j_;
+  std::string file_, prefix_;
+};
+
+// Reads a JSON file (comments allowed); a syntax error names the file and position.
+nlohmann::json read_json_file(const std::string& path);
+
+}  // namespace casmf
