@@ -125,6 +125,10 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
   const double ps = c.P->kt * c.z[3];
   E = eval_seeded_X(c, X);
   double rn = residual_norm(E);
+  auto record = [&](double v) {
+    if (opt.trace && opt.trace_count && *opt.trace_count < 64) opt.trace[(*opt.trace_count)++] = v;
+  };
+  record(rn);
   for (int it = 0; it < opt.max_iterations; ++it) {
     if (rn < opt.tolerance) return true;
     const Mat4 J = jacobian(E);
@@ -143,6 +147,7 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
         const double rnn = residual_norm(En);
         if (rnn < (1.0 - 1e-4 * alpha) * rn || rnn < opt.tolerance) {
           rn = rnn;
+          record(rn);
           accepted = true;
           break;
         }

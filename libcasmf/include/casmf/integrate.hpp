@@ -38,6 +38,10 @@ struct IntegrateOptions {
   int max_iterations = 30;    // per Newton solve
   int max_substep_level = 8;  // up to 2^level sub-steps before giving up
   bool tangent = true;        // compute the consistent tangent
+  // Diagnostics: when set, the scaled residual norm of every Newton iterate is written here
+  // (at most 64 entries; the count goes to *trace_count). Used to show quadratic convergence.
+  double* trace = nullptr;
+  int* trace_count = nullptr;
 };
 
 struct StepResult {
