@@ -37,6 +37,7 @@ struct Ctx {
   double v, p0n, s0n, Rn;       // start-of-step specific volume and internal variables
   double pref;                  // stress scale of the residual
   bool lc = false, si = false;  // active mechanisms
+  bool corner = false;          // Rowe corner at q = 0: the stress returns to the p axis
 };
 
 template <class S>
@@ -78,14 +79,12 @@ Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
   S q2 = 1.5 * (c.ss + 4.0 * e.G * b + 4.0 * e.G * e.G * cc);
   if (value(q2) < 0.0) q2 = S(0.0);
   e.qtr = sqrt(q2);
+  // In the corner the deviator is returned to zero: its plastic strain is whatever that takes
+  // (no more than dlambda m_q, checked after convergence), and q = 0 is the equation.
   e.deq_mp = S(0.0);
-  if (c.lc && value(e.qtr) > 0.0) {
-    const S cand = dl * m_q;
-    const S lim = e.qtr / (3.0 * e.G);  // the isotropic corner: q cannot pass through zero
-    e.deq_mp = value(cand) < value(lim) ? cand : lim;
-  }
+  if (c.lc && value(e.qtr) > 0.0) e.deq_mp = c.corner ? e.qtr / (3.0 * e.G) : dl * m_q;
   e.r[0] = (e.p - el.p) / c.pref;
-  e.r[1] = (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
+  e.r[1] = c.corner ? X[1] : (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
   e.p0 = harden_p0(c.p0n, e.dev_sp, e.dev_mp, Sr, c.v, P);
   e.s0 = harden_s0(c.s0n, e.dev_sp, e.dev_mp, Sr, lam, c.v, P);
   e.R = P.subloading ? evolve_R(c.Rn, e.dev_mp, e.deq_mp, P) : S(1.0);
@@ -102,6 +101,13 @@ double residual_norm(const Eval<D4>& e) {
     m = std::max(m, std::abs(r.v));
   }
   return m;
+}
+
+// Merit function of the line search: the Newton step is a descent direction of |r|^2.
+double merit(const Eval<D4>& e) {
+  double m = 0.0;
+  for (const D4& r : e.r) m += r.v * r.v;
+  return std::isfinite(m) ? m : INFINITY;
 }
 
 Eval<D4> eval_seeded_X(const Ctx& c, const double* X) {
@@ -121,10 +127,12 @@ Mat4 jacobian(const Eval<D4>& e) {
 }
 
 // Newton with a backtracking line search that keeps P = p* + ps > 0 and the residual falling.
-bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Eval<D4>& E) {
+bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Eval<D4>& E,
+            double& min_P, bool& hit_q0) {
   const double ps = c.P->kt * c.z[3];
   E = eval_seeded_X(c, X);
   double rn = residual_norm(E);
+  double phi = merit(E);
   auto record = [&](double v) {
     if (opt.trace && opt.trace_count && *opt.trace_count < 64) opt.trace[(*opt.trace_count)++] = v;
   };
@@ -142,11 +150,15 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
     Eval<D4> En;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
-      if (Xn[0] * c.pref + ps > 0.0) {
+      min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
+      if (Xn[1] < 0.0) hit_q0 = true;
+      if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {
         En = eval_seeded_X(c, Xn);
         const double rnn = residual_norm(En);
-        if (rnn < (1.0 - 1e-4 * alpha) * rn || rnn < opt.tolerance) {
+        const double phin = merit(En);
+        if (phin < (1.0 - 2e-4 * alpha) * phi || rnn < opt.tolerance) {
           rn = rnn;
+          phi = phin;
           record(rn);
           accepted = true;
           break;
@@ -380,8 +392,9 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     if (!finite_state(s) || !out.tangent.allFinite()) out.status = Status::failed;
   };
 
-  // Tension beyond ps: return to the apex of the subloading surface (p* = -ps, q = 0).
-  if (!(el.p + ps > 1e-12 * c.pref)) {
+  // Return to the apex of the subloading surface (p* = -ps, q = 0): the stress cannot carry
+  // tension beyond ps. Returns false if the apex is not a consistent answer (compaction).
+  auto apex_return = [&](bool require_dilation) {
     MaterialState& s = out.state;
     s = n;
     const double eps_e = elastic_strain_to(pn, -ps, Sr1, v, P);
@@ -391,6 +404,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
         std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G * c.z[1] + 4.0 * G * G * c.z[2])));
     const double dev_sp = -dls0;
     const double dev_mp = c.z[0] - eps_e - dev_sp;
+    if (require_dilation && dev_mp > 0.0) return false;
     const double deq = qt / (3.0 * G);
     s.sig = ps * I;
     s.p0 = harden_p0(n.p0, dev_sp, dev_mp, Sr1, v, P);
@@ -408,6 +422,12 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     out.dsig_dT = out.dsig_dsi * dsi_dT;
     out.step_factor = 0.5;
     if (!finite_state(s)) out.status = Status::failed;
+    return true;
+  };
+
+  // Tension beyond ps in the elastic predictor.
+  if (!(el.p + ps > 1e-12 * c.pref)) {
+    apex_return(false);
     return out;
   }
 
@@ -426,8 +446,26 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   // LC plastic: Newton, with the SI mechanism switched on or off until the active set is
   // consistent (multiplier >= 0, surface <= 0, complementarity).
   int iters = 0;
-  for (int pass = 0; pass < 4; ++pass) {
-    if (!newton(c, X, opt, iters, E)) {
+  double min_P = INFINITY;
+  c.corner = !(q_tr > 0.0);
+  const double X_tr[4] = {X[0], X[1], X[2], X[3]};
+  for (int pass = 0; pass < 6; ++pass) {
+    bool hit_q0 = false;
+    const bool ok = newton(c, X, opt, iters, E, min_P, hit_q0);
+    if (!ok && hit_q0 && !c.corner) {
+      // the deviator wants to pass through zero: solve again with the corner active
+      c.corner = true;
+      for (int k = 0; k < 4; ++k) X[k] = X_tr[k];
+      X[1] = 0.0;
+      continue;
+    }
+    if (!ok) {
+      // Newton driven towards P = 0: the step collapses onto the apex (for example, segregation
+      // heave unloading a lightly stressed, dilating sample).
+      if (min_P < 1e-3 && apex_return(true)) {
+        out.iterations = iters;
+        return out;
+      }
       out.status = Status::failed;
       out.iterations = iters;
       return out;
@@ -440,6 +478,15 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     if (!c.si && E.s0.v < si1) {
       c.si = true;
       continue;
+    }
+    if (c.corner && q_tr > 0.0) {
+      // the corner is consistent only if the flow rule can supply the deviatoric plastic strain
+      const FlowDirection<double> f = lc_flow(0.0, E.p.v + ps, P);
+      if (E.deq_mp.v > X[2] * f.m_q * (1.0 + 1e-9) + 1e-300) {
+        c.corner = false;
+        for (int k = 0; k < 4; ++k) X[k] = X_tr[k];
+        continue;
+      }
     }
     break;
   }
