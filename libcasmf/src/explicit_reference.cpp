@@ -167,6 +167,7 @@ ExplicitResult integrate_explicit(const CasmfParams& P, const MaterialState& n, 
     }
   }
   s.e = vn * std::exp(-dev_tot) - 1.0;
+  s.s0 = std::max(s.s0, 0.0);
   const double Rs = state_R(P, s, si1);
   s.R = P.subloading ? Rs : std::min(Rs, 1.0);
   res.state = s;

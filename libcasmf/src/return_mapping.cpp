@@ -377,7 +377,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     const Vec6 str = sn + 2.0 * G * de;
     s.sig = -p * I + (qtr > 0.0 ? (q / qtr) * str : str);
     s.p0 = E.p0.v;
-    s.s0 = c.si ? si1 : E.s0.v;
+    s.s0 = c.si ? si1 : std::max(E.s0.v, 0.0);  // compaction cannot push the threshold below 0
     s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
     s.ev_p += E.dev_mp.v + E.dev_sp.v;
     s.eq_p += E.deq_mp.v;
@@ -408,7 +408,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     const double deq = qt / (3.0 * G);
     s.sig = ps * I;
     s.p0 = harden_p0(n.p0, dev_sp, dev_mp, Sr1, v, P);
-    s.s0 = c.si ? si1 : harden_s0(n.s0, dev_sp, dev_mp, Sr1, lam, v, P);
+    s.s0 = c.si ? si1 : std::max(harden_s0(n.s0, dev_sp, dev_mp, Sr1, lam, v, P), 0.0);
     s.R = P.subloading ? evolve_R(n.R, dev_mp, deq, P) : 1.0;
     s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
     s.ev_p += dev_mp + dev_sp;
@@ -475,7 +475,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
       X[3] = 0.0;
       continue;
     }
-    if (!c.si && E.s0.v < si1) {
+    if (!c.si && si1 > 0.0 && E.s0.v < si1) {
       c.si = true;
       continue;
     }
@@ -483,8 +483,10 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
       // the corner is consistent only if the flow rule can supply the deviatoric plastic strain
       const FlowDirection<double> f = lc_flow(0.0, E.p.v + ps, P);
       if (E.deq_mp.v > X[2] * f.m_q * (1.0 + 1e-9) + 1e-300) {
+        // not in the corner after all: restart the regular return from the corner solution,
+        // with the small positive q that its multiplier implies
         c.corner = false;
-        for (int k = 0; k < 4; ++k) X[k] = X_tr[k];
+        X[1] = std::max(q_tr - 3.0 * E.G.v * X[2] * f.m_q, 0.0) / c.pref;
         continue;
       }
     }
