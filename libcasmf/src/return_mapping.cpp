@@ -150,6 +150,7 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
     Eval<D4> En;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
+      if (c.corner) Xn[1] = 0.0;  // q = 0 exactly in the corner
       min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
       if (Xn[1] < 0.0) hit_q0 = true;
       if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "helpers.hpp"
 
@@ -51,8 +52,8 @@ TEST(HardCases, SuddenThawAtHighDeviatoricStress) {
   MaterialState s = m.initial_state(-0.5e6 * identity6(), 0.65e6, si0, 1.21, si0);
   StepInput in;
   in.T_n = in.T_np1 = T0;
-  in.deps = voigt(2e-4, 2e-4, -1e-3);
-  for (int k = 0; k < 60; ++k) s = m.integrate(s, in).state;  // high q while frozen
+  in.deps = voigt(5e-4, 5e-4, -1e-3);                          // isochoric shearing builds up q
+  for (int k = 0; k < 100; ++k) s = m.integrate(s, in).state;  // high q while frozen
   ASSERT_GT(deviatoric_q(s.sig), 1e6);
   in.T_np1 = T1;
   in.deps.setZero();
@@ -62,7 +63,11 @@ TEST(HardCases, SuddenThawAtHighDeviatoricStress) {
   // a sub-stepped one, or a failure flag, but never a NaN
   EXPECT_TRUE(r.status == Status::plastic || r.status == Status::substepped ||
               r.status == Status::apex || r.status == Status::failed);
-  if (r.status != Status::failed) EXPECT_LE(r.state.R, 1.0);
+  if (r.status != Status::failed) {
+    EXPECT_LE(r.state.R, 1.0);
+  }
+  std::printf("sudden thaw: q = %.0f Pa, status %s after %d iterations, %d sub-steps\n",
+              deviatoric_q(s.sig), status_name(r.status), r.iterations, r.substeps);
 }
 
 TEST(HardCases, LargeStrainIncrements) {
@@ -70,8 +75,7 @@ TEST(HardCases, LargeStrainIncrements) {
     const CasmfModel m(table("table1").params);
     const double si = 0.5e6;
     const MaterialState s = m.initial_state(-1e5 * identity6(), 0.65e6, 1.2e6, 1.21, si);
-    expect_sane(m.integrate(s, at_suction(voigt(0.3 * size, 0.3 * size, -size), si, si)),
-                "shear");
+    expect_sane(m.integrate(s, at_suction(voigt(0.3 * size, 0.3 * size, -size), si, si)), "shear");
     expect_sane(m.integrate(s, at_suction(-size / 3 * identity6(), si, si)), "isotropic");
   }
 }
@@ -104,8 +108,8 @@ TEST(HardCases, RatioCloseToOneAndToZero) {
   const double si = 0.3e6;
   // R ~ 1: on the reference surface
   const double pc = m.pc(0.65e6, si), ps = m.params().kt * si;
-  MaterialState near1 =
-      m.initial_state(-(pc * 0.999999 + ps * (0.999999 - 1.0)) * identity6(), 0.65e6, 1.2e6, 1.21, si);
+  MaterialState near1 = m.initial_state(-(pc * 0.999999 + ps * (0.999999 - 1.0)) * identity6(),
+                                        0.65e6, 1.2e6, 1.21, si);
   EXPECT_GT(near1.R, 0.9999);
   expect_sane(m.integrate(near1, at_suction(voigt(-1e-3, -1e-3, -1e-3), si, si)), "R ~ 1");
   // R ~ 0: a tiny stress far inside

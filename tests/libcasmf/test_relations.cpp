@@ -78,18 +78,15 @@ TEST(Yield, LambdaPcAndYieldGradientsMatchFiniteDifferences) {
     const double h = 1.0;
     const D sd = D::variable(si, 0);
     const D lam = lambda_si(sd, P);
-    const double fd_lam = (P.lambda_of(si + h) - P.lambda_of(std::max(si - h, 0.0))) /
-                          (si > 0 ? 2 * h : h);
+    const double fd_lam =
+        (P.lambda_of(si + h) - P.lambda_of(std::max(si - h, 0.0))) / (si > 0 ? 2 * h : h);
     EXPECT_NEAR(lam.d[0], fd_lam, 1e-6 * std::abs(fd_lam) + 1e-14);
-    auto pc = [&](double p0, double s) {
-      return preconsolidation_pc(p0, P.lambda_of(s), P);
-    };
+    auto pc = [&](double p0, double s) { return preconsolidation_pc(p0, P.lambda_of(s), P); };
     const D p0d = D::variable(0.65e6, 1);
     const D pcd = preconsolidation_pc(p0d, lambda_si(sd, P), P);
     EXPECT_NEAR(pcd.v, pc(0.65e6, si), 1e-9 * pcd.v);
     const double hp = 10.0;
-    EXPECT_NEAR(pcd.d[1], (pc(0.65e6 + hp, si) - pc(0.65e6 - hp, si)) / (2 * hp),
-                1e-6 * pcd.d[1]);
+    EXPECT_NEAR(pcd.d[1], (pc(0.65e6 + hp, si) - pc(0.65e6 - hp, si)) / (2 * hp), 1e-6 * pcd.d[1]);
     if (si > 0) {
       const double fd = (pc(0.65e6, si + h) - pc(0.65e6, si - h)) / (2 * h);
       EXPECT_NEAR(pcd.d[0], fd, 1e-5 * std::abs(fd));

@@ -197,8 +197,8 @@ TEST(ReturnMapping, ConvergesToTheExplicitReference) {
   double prev = 0;
   for (int n : {25, 50, 100, 200, 400}) {
     const MaterialState s = run(m, s0, total / n, n, T);
-    const double err = (s.sig - ref.state.sig).cwiseAbs().maxCoeff() /
-                       ref.state.sig.cwiseAbs().maxCoeff();
+    const double err =
+        (s.sig - ref.state.sig).cwiseAbs().maxCoeff() / ref.state.sig.cwiseAbs().maxCoeff();
     std::printf("n = %4d  relative stress error %.3e\n", n, err);
     if (prev > 0) {
       EXPECT_GT(prev / err, 1.8) << "n = " << n;

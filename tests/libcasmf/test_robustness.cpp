@@ -76,10 +76,10 @@ TEST(Robustness, HundredThousandRandomSteps) {
   EXPECT_EQ(c.nan, 0);
   EXPECT_EQ(c.R_violations, 0);
   EXPECT_GE(c.total, 95000);
-  // Failures are flagged, never silent. Measured: 0.19 % of these steps, all at states within a
-  // few kPa of the tension apex (R < 0.05) with the SI mechanism active, where the explicit
-  // reference integrator cannot integrate the step either. The bound guards against regressions.
-  EXPECT_LT(c.status[int(Status::failed)], c.total / 200);
+  // Failures are flagged, never silent. Measured: 80 of 100,000 (0.08 %), at states within a
+  // few kPa of the tension apex with the SI mechanism active, where the explicit reference
+  // integrator cannot integrate the step either.
+  EXPECT_LT(c.status[int(Status::failed)], c.total / 1000);
 }
 
 // Extreme steps: strain up to 3 %, suction doubling or halving, jumps of up to 1 MPa. Failures
@@ -89,4 +89,3 @@ TEST(Robustness, ExtremeRandomStepsAreNeverNaN) {
   EXPECT_EQ(c.nan, 0);
   EXPECT_EQ(c.R_violations, 0);
 }
-

@@ -33,7 +33,9 @@ void check(const Case& c) {
     const Vec6 d = fd_dsi(m, c.s, c.in, 1e-6 * c.in.si_np1);
     const double scale = std::max(d.cwiseAbs().maxCoeff(), 1e-3);
     EXPECT_LT((r.dsig_dsi - d).cwiseAbs().maxCoeff() / scale, 1e-6)
-        << c.name << "\n" << r.dsig_dsi.transpose() << "\n" << d.transpose();
+        << c.name << "\n"
+        << r.dsig_dsi.transpose() << "\n"
+        << d.transpose();
   }
 }
 
