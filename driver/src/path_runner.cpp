@@ -114,6 +114,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Round-off shear or deviatoric strain increments (1e-13 of the increment) are set to zero:
+// libcasmf's return mapping fails for a nearly isotropic trial state at the vertex of the
+// Rowe potential with some parameter sets (Table 2), and isotropic paths should stay isotropic.
+void snap(Vec6& d) {
+  const double big = d.cwiseAbs().maxCoeff();
+  if (!(big > 0.0)) return;
+  for (int i = 3; i < 6; ++i)
+    if (std::abs(d[i]) < 1e-13 * big) d[i] = 0.0;
+  const double m = trace(d) / 3.0;
+  bool iso = true;
+  for (int i = 0; i < 3; ++i) iso = iso && std::abs(d[i] - m) < 1e-13 * big;
+  if (iso) d[0] = d[1] = d[2] = m;
+}
+
 struct Attempt {
   bool ok = false;
   StepResult r;
@@ -181,6 +195,7 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
     if (i < 3) target_star[i] -= Sr * si;
   Vec6 deps = guess;
   for (int i : E) deps[i] = target[i] - eps_[i];
+  snap(deps);
   const int ns = int(S.size());
   double scale = spec_.material.params.p_min;
   for (int i : S) scale = std::max(scale, std::abs(target[i]));
@@ -192,6 +207,7 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
     a.iters += a.r.iterations;
     if (a.r.status == Status::failed) {
       a.why = "the integrator failed";
+
       return a;
     }
     if (ns == 0) break;
@@ -219,6 +235,7 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
     }
     if (big > 0.02) dx *= 0.02 / big;
     for (int k = 0; k < ns; ++k) deps[S[k]] -= dx[k];
+    snap(deps);
   }
   if (ns == 0) {
     a.ok = true;
@@ -363,6 +380,9 @@ PathResult Runner::run() {
         }
         if (a.ok) {
           s_ = a.r.state;
+          // an isotropic state to round-off is made exactly isotropic (see snap())
+          if (deviatoric_q(s_.sig) < 1e-12 * std::abs(mean_pressure(s_.sig)))
+            s_.sig = -mean_pressure(s_.sig) * identity6();
           eps_ += a.deps;
           T_ = pl.T_start + tt * (pl.T_end - pl.T_start);
           K_ = a.r.tangent;
