@@ -199,7 +199,6 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
   const int ns = int(S.size());
   double scale = spec_.material.params.p_min;
   for (int i : S) scale = std::max(scale, std::abs(target[i]));
-  scale = std::max(scale, s_.sig.cwiseAbs().maxCoeff());
   const int max_it = 30;
   for (int it = 0; it <= max_it; ++it) {
     in.deps = deps;
