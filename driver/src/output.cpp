@@ -10,9 +10,18 @@ namespace casmf::driver {
 
 namespace {
 std::string quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
+  std::string o;
+  o.reserve(s.size() + 8);
+  o.push_back('\'');
+  for (char c : s) {
+    if (c == '\'') {
+      o.append("'\\''");
+    } else {
+      o.push_back(c);
+    }
+  }
+  o.push_back('\'');
+  return o;
 }
 }  // namespace
 
