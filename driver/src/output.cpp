@@ -35,8 +35,9 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
       std::fprintf(stderr, "casmf: matplotlib (for %s) is not available: no figures\n", py);
   }
   if (!available) return false;
-  std::string cmd =
-      std::string(py) + " " + quote(std::string(CASMF_DRIVER_SCRIPTS_DIR) + "/" + script);
+  std::string cmd = py;
+  cmd += ' ';
+  cmd += quote(std::string(CASMF_DRIVER_SCRIPTS_DIR) + "/" + script);
   for (const auto& a : args) cmd += " " + quote(a);
   cmd += " >/dev/null";
   const int rc = std::system(cmd.c_str());
