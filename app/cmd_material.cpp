@@ -45,9 +45,11 @@ void build_samples(const CasmfModel& m, std::vector<Sample>& elastic, std::vecto
     StepInput cool = in;
     const double Ts0 = m.params().sfcc.cc.temperature(s.s0);
     cool.T_n = T0;
-    cool.T_np1 = std::min(T0, Ts0) - 0.01;
+    cool.T_np1 = std::min(T0, Ts0) - 0.002;  // just past s0: segregation with LC loading
+    cool.deps = 5.0 * d;
     const StepResult rc = m.integrate(s, cool);
-    if (rc.status == Status::plastic && rc.si_active) lcsi.push_back({s, cool});
+    if (rc.status == Status::plastic && rc.si_active && rc.iterations > 0)
+      lcsi.push_back({s, cool});
     s = r.state;
   }
 }
@@ -64,7 +66,7 @@ Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds)
   double sink = 0;
   const auto t0 = Clock::now();
   double el = 0;
-  while (el < seconds) {
+  while (el < seconds || calls == 0) {
     for (const Sample& x : v) {
       const StepResult res = m.integrate(x.s, x.in);
       sink += res.tangent(0, 0);

@@ -11,7 +11,6 @@
 // Derivatives come from dual numbers, so the Jacobian and the tangent are exact for this
 // residual. The tangent: dX/dz = -J^-1 dr/dz, then sigma* = -p I + (q / q_tr) s_tr is
 // differentiated through z(eps).
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -32,10 +31,12 @@ using Vec4 = Eigen::Matrix<double, 4, 1>;
 
 struct Ctx {
   const CasmfParams* P;
-  double pn, ss;                // p*_n and s_n:s_n
-  double z[4];                  // de_v, s_n:de, de:de, si
-  double v, p0n, s0n, Rn;       // start-of-step specific volume and internal variables
-  double pref;                  // stress scale of the residual
+  double pn, ss;           // p*_n and s_n:s_n
+  double z[4];             // de_v, s_n:de, de:de, si
+  double v, p0n, s0n, Rn;  // start-of-step specific volume and internal variables
+  double pref;             // stress scale of the residual
+  // Functions of the end-of-step suction only, evaluated once per step with their derivatives.
+  double Sr, dSr, lam, dlam;
   bool lc = false, si = false;  // active mechanisms
   bool corner = false;          // Rowe corner at q = 0: the stress returns to the p axis
 };
@@ -53,9 +54,8 @@ Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
   const S& b = z[1];
   const S& cc = z[2];
   const S& si = z[3];
-  const SaturationValue sv = P.sfcc.from_suction(value(si));
-  const S Sr = chain(sv.Sr, sv.dSr, si);
-  const S lam = lambda_si(si, P);
+  const S Sr = chain(c.Sr, c.dSr, si);
+  const S lam = chain(c.lam, c.dlam, si);
   const S ps = P.kt * si;
 
   Eval<S> e;
@@ -119,6 +119,41 @@ Eval<D4> eval_seeded_X(const Ctx& c, const double* X) {
   return evaluate<D4>(c, Xd, zd);
 }
 
+// LU with partial pivoting of a 4x4 matrix in place (Eigen's generic path is slow at this
+// size). Returns false if singular.
+struct Lu4 {
+  Mat4 a;
+  int piv[4];
+  bool factor(const Mat4& m) {
+    a = m;
+    for (int k = 0; k < 4; ++k) {
+      int p = k;
+      for (int i = k + 1; i < 4; ++i)
+        if (std::abs(a(i, k)) > std::abs(a(p, k))) p = i;
+      piv[k] = p;
+      if (!(std::abs(a(p, k)) > 0.0)) return false;
+      if (p != k) a.row(p).swap(a.row(k));
+      const double inv = 1.0 / a(k, k);
+      for (int i = k + 1; i < 4; ++i) {
+        a(i, k) *= inv;
+        for (int j = k + 1; j < 4; ++j) a(i, j) -= a(i, k) * a(k, j);
+      }
+    }
+    return true;
+  }
+  Vec4 solve(Vec4 b) const {
+    // rows were swapped whole (L included), so P b first, then L y = P b
+    for (int k = 0; k < 4; ++k) std::swap(b[k], b[piv[k]]);
+    for (int k = 0; k < 4; ++k)
+      for (int i = k + 1; i < 4; ++i) b[i] -= a(i, k) * b[k];
+    for (int k = 3; k >= 0; --k) {
+      for (int j = k + 1; j < 4; ++j) b[k] -= a(k, j) * b[j];
+      b[k] /= a(k, k);
+    }
+    return b;
+  }
+};
+
 Mat4 jacobian(const Eval<D4>& e) {
   Mat4 J;
   for (int i = 0; i < 4; ++i)
@@ -142,7 +177,9 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
     const Mat4 J = jacobian(E);
     Vec4 rhs;
     for (int i = 0; i < 4; ++i) rhs[i] = -E.r[i].v;
-    const Vec4 dX = J.partialPivLu().solve(rhs);
+    Lu4 lu;
+    if (!lu.factor(J)) return false;
+    const Vec4 dX = lu.solve(rhs);
     if (!dX.allFinite()) return false;
     double alpha = 1.0;
     bool accepted = false;
@@ -188,7 +225,13 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
   Mat4 Rz;
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) Rz(i, k) = Ez.r[i].d[k];
-  const Mat4 dXdz = -J.partialPivLu().solve(Rz);
+  Lu4 lu;
+  Mat4 dXdz;
+  if (lu.factor(J)) {
+    for (int k = 0; k < 4; ++k) dXdz.col(k) = -lu.solve(Rz.col(k));
+  } else {
+    dXdz.setConstant(NAN);  // flagged by the finite check of the caller
+  }
   auto total = [&](const D4& ox, const D4& oz) {
     Vec4 g;
     for (int k = 0; k < 4; ++k) {
@@ -230,6 +273,38 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
 bool finite_state(const MaterialState& s) {
   return s.sig.allFinite() && std::isfinite(s.p0) && std::isfinite(s.s0) && std::isfinite(s.R) &&
          std::isfinite(s.e);
+}
+
+// A purely elastic step in closed form: stress and tangent without the Newton machinery.
+// Duals carry d/d eps_v (direction 0) and d/d si (direction 1, through Sr).
+void elastic_step_closed_form(const Ctx& c, const MaterialState& n, const StepInput& in,
+                              const Vec6& sn, const Vec6& de, double si1, double dsi_dT,
+                              StepResult& out) {
+  using D2 = Dual<2>;
+  const CasmfParams& P = *c.P;
+  const D2 eps = D2::variable(c.z[0], 0);
+  D2 Sr(c.Sr);
+  Sr.d[1] = c.dSr;
+  const ElasticStep<D2> el = elastic_step(c.pn, eps, Sr, c.v, P);
+  const D2 G = P.shear_factor() * el.K_sec;
+  const Vec6 I = identity6();
+  MaterialState& s = out.state;
+  s = n;
+  s.sig = -el.p.v * I + sn + 2.0 * G.v * de;
+  s.e = c.v * std::exp(-volumetric_strain(in.deps)) - 1.0;
+  out.pc = preconsolidation_pc(n.p0, c.lam, P);
+  out.si_active = false;
+  out.status = Status::elastic;
+  // d eps_v / d eps_J = -1 for the normal components
+  Mat6& C = out.tangent;
+  C.setZero();
+  C.topLeftCorner<3, 3>().setConstant(el.p.d[0]);
+  for (int j = 0; j < 3; ++j) C.col(j) -= 2.0 * de * G.d[0];
+  for (int i = 0; i < 6; ++i) C(i, i) += 2.0 * G.v;
+  C.topLeftCorner<3, 3>().array() -= 2.0 * G.v / 3.0;
+  out.dsig_dsi = -el.p.d[1] * I + 2.0 * G.d[1] * de;
+  out.dsig_dT = out.dsig_dsi * dsi_dT - C * ((P.alpha_T / 3.0) * I);
+  if (!s.sig.allFinite() || !C.allFinite()) out.status = Status::failed;
 }
 
 }  // namespace
@@ -358,6 +433,13 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.p0n = n.p0;
   c.s0n = n.s0;
   c.Rn = n.R;
+  {
+    const SaturationValue sv = P.sfcc.from_suction(si1);
+    c.Sr = sv.Sr;
+    c.dSr = sv.dSr;
+    c.lam = lam;
+    c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * std::exp(-P.beta * si1);
+  }
 
   // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
   c.si = si1 > n.s0;
@@ -436,6 +518,12 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.lc = P.subloading ? R_tr > n.R : R_tr > 1.0;
   double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
   Eval<D4> E;
+  if (!c.lc && !c.si) {
+    elastic_step_closed_form(c, n, in, sn, de, si1, dsi_dT, out);
+    out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
+    out.step_factor = 2.0;
+    return out;
+  }
   if (!c.lc) {
     E = eval_seeded_X(c, X);
     finish(X, E, c.si ? Status::plastic : Status::elastic);

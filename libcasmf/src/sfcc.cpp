@@ -10,14 +10,16 @@ namespace {
 SaturationValue van_genuchten(const FreezingCurve& c, double si) {
   const double Sres = 1.0 - c.Simax;
   SaturationValue out;
-  if (si > 0.0) {
-    const double x = std::pow(c.ga * si, c.gn);
-    out.Sr = Sres + (1.0 - Sres) * std::pow(1.0 + x, -c.gc);
-  }
   const double s = std::max(si, FreezingCurve::kSuctionFloor);
   const double xs = std::pow(c.ga * s, c.gn);
+  const double ys = std::pow(1.0 + xs, -c.gc);
   // d/dsi [1 + x]^(-gc) = -gc [1 + x]^(-gc-1) * gn x / si
-  out.dSr = -(1.0 - Sres) * c.gc * std::pow(1.0 + xs, -c.gc - 1.0) * c.gn * xs / s;
+  out.dSr = -(1.0 - Sres) * c.gc * ys / (1.0 + xs) * c.gn * xs / s;
+  if (si >= FreezingCurve::kSuctionFloor) {
+    out.Sr = Sres + (1.0 - Sres) * ys;
+  } else if (si > 0.0) {
+    out.Sr = Sres + (1.0 - Sres) * std::pow(1.0 + std::pow(c.ga * si, c.gn), -c.gc);
+  }
   return out;
 }
 
