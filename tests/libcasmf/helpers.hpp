@@ -17,6 +17,16 @@ inline Vec6 voigt(double xx, double yy, double zz, double xy = 0, double yz = 0,
   return v;
 }
 
+// A step at prescribed suction, from si0 to si1 (si1 = si0 if omitted).
+inline StepInput at_suction(const Vec6& d, double si0, double si1 = -1.0) {
+  StepInput in;
+  in.deps = d;
+  in.prescribed_suction = true;
+  in.si_n = si0;
+  in.si_np1 = si1 < 0.0 ? si0 : si1;
+  return in;
+}
+
 // Central finite differences of the integrator with respect to the total strain increment.
 inline Mat6 fd_tangent(const CasmfModel& m, const MaterialState& s, const StepInput& in,
                        double h = 1e-7) {

@@ -20,14 +20,6 @@ void expect_sane(const StepResult& r, const char* what) {
   EXPECT_LE(r.state.R, 1.0 + 1e-12) << what;
   EXPECT_GT(r.state.R, 0.0) << what;
 }
-StepInput at_suction(const Vec6& d, double si0, double si1) {
-  StepInput in;
-  in.deps = d;
-  in.prescribed_suction = true;
-  in.si_n = si0;
-  in.si_np1 = si1;
-  return in;
-}
 }  // namespace
 
 TEST(HardCases, TrialInTensionBeyondPs) {

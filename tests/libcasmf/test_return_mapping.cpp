@@ -19,13 +19,6 @@ namespace {
 MaterialState frozen_start(const CasmfModel& m, double si, double p = 2e5) {
   return m.initial_state(-p * identity6(), 0.65e6, 1.2e6, 1.21, si);
 }
-StepInput at_suction(const Vec6& d, double si) {
-  StepInput in;
-  in.deps = d;
-  in.prescribed_suction = true;
-  in.si_n = in.si_np1 = si;
-  return in;
-}
 double F_R_after(const CasmfModel& m, const StepResult& r) {
   const CasmfParams& P = m.params();
   const double ps = P.kt * r.si;

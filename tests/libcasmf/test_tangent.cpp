@@ -50,14 +50,6 @@ MaterialState sheared(const CasmfModel& m, double si, double p = 2e5) {
   return s;
 }
 
-StepInput suction_step(const Vec6& d, double si0, double si1) {
-  StepInput in;
-  in.deps = d;
-  in.prescribed_suction = true;
-  in.si_n = si0;
-  in.si_np1 = si1;
-  return in;
-}
 
 }  // namespace
 
@@ -65,7 +57,7 @@ TEST(Tangent, ElasticStep) {
   const CasmfParams P = table("table1").params;
   const CasmfModel m(P);
   const MaterialState s = sheared(m, 0.5e6);
-  check({"elastic", P, s, suction_step(voigt(-1e-4, -2e-4, 3e-4, -1e-4, 0, 2e-5), 0.5e6, 0.5e6),
+  check({"elastic", P, s, at_suction(voigt(-1e-4, -2e-4, 3e-4, -1e-4, 0, 2e-5), 0.5e6, 0.5e6),
          Status::elastic, false});
 }
 
@@ -73,7 +65,7 @@ TEST(Tangent, LcPlasticStepWithSubloading) {
   const CasmfParams P = table("table1").params;
   const CasmfModel m(P);
   const MaterialState s = sheared(m, 0.5e6);
-  check({"lc", P, s, suction_step(voigt(4e-4, 2e-4, -1.5e-3, 2e-4, 1e-4, 0), 0.5e6, 0.5e6),
+  check({"lc", P, s, at_suction(voigt(4e-4, 2e-4, -1.5e-3, 2e-4, 1e-4, 0), 0.5e6, 0.5e6),
          Status::plastic, false});
 }
 
@@ -84,7 +76,7 @@ TEST(Tangent, LcPlasticStepOnTheReferenceSurface) {
   // start on the reference surface: isotropic state at p0 (normally consolidated)
   MaterialState s = m.initial_state(-0.6e6 * identity6(), 0.6e6, 1.2e6, 1.21, 0.0);
   s = run(m, s, voigt(-1e-4, -1e-4, -1e-4), 5);
-  check({"reference", P, s, suction_step(voigt(3e-4, 3e-4, -2e-3, 1e-4, 0, 0), 0.0, 0.0),
+  check({"reference", P, s, at_suction(voigt(3e-4, 3e-4, -2e-3, 1e-4, 0, 0), 0.0, 0.0),
          Status::plastic, false});
 }
 
@@ -92,7 +84,7 @@ TEST(Tangent, SiActiveAndLcTogether) {
   const CasmfParams P = table("table1").params;
   const CasmfModel m(P);
   const MaterialState s = sheared(m, 1.1e6);
-  check({"lc+si", P, s, suction_step(voigt(2e-4, 2e-4, -1e-3, 1e-4, 0, 0), 1.1e6, 1.5e6),
+  check({"lc+si", P, s, at_suction(voigt(2e-4, 2e-4, -1e-3, 1e-4, 0, 0), 1.1e6, 1.5e6),
          Status::plastic, true});
 }
 
@@ -101,7 +93,7 @@ TEST(Tangent, SiActiveWhileUnloading) {
   const CasmfModel m(P);
   const MaterialState s = sheared(m, 1.1e6);
   // strong unloading: the LC mechanism is elastic while segregation goes on
-  StepInput in = suction_step(voigt(1e-3, 1e-3, 1e-3, 0, 0, 0), 1.1e6, 1.3e6);
+  StepInput in = at_suction(voigt(1e-3, 1e-3, 1e-3, 0, 0, 0), 1.1e6, 1.3e6);
   const CasmfModel mm(P);
   const StepResult r = mm.integrate(s, in);
   ASSERT_TRUE(r.si_active);
@@ -115,7 +107,7 @@ TEST(Tangent, NearApex) {
   // a state close to the tension apex: P = p* + ps = 2 % of ps
   MaterialState s = m.initial_state(voigt(0.98 * ps, 0.98 * ps, 0.98 * ps - 600, 0, 0, 0), 0.65e6,
                                     2.5e6, 1.21, si);
-  check({"near apex", P, s, suction_step(voigt(0, 0, -2e-6, 0, 0, 0), si, si), Status::plastic,
+  check({"near apex", P, s, at_suction(voigt(0, 0, -2e-6, 0, 0, 0), si, si), Status::plastic,
          false});
 }
 
