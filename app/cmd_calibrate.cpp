@@ -33,8 +33,8 @@ double number_option(const Args& a, const std::string& k, double fallback) {
 }
 
 int run(const std::vector<std::string>& argv) {
-  const Args a = parse(argv, {"out", "noise", "seed", "points"},
-                       {"no-plots", "quiet", "make-synthetic"});
+  const Args a =
+      parse(argv, {"out", "noise", "seed", "points"}, {"no-plots", "quiet", "make-synthetic"});
   if (a.positional.size() != 1) throw UsageError("calibrate needs exactly one config file");
   const std::string file = a.positional[0];
   if (a.flag("make-synthetic")) {
@@ -71,8 +71,7 @@ const CommandRegistrar reg(
     {"calibrate",
      "calibrate CONFIG.json [--out DIR] [--no-plots] [--quiet] | CONFIG.json --make-synthetic "
      "[--noise REL] [--seed N] [--points N] [--out DIR]",
-     "fit CASM-F parameters to triaxial tests: calibrated.json, fit.csv, report.md, figures",
-     run});
+     "fit CASM-F parameters to triaxial tests: calibrated.json, fit.csv, report.md, figures", run});
 
 // casmf reproduce: the synthetic Table 2 demonstration (section 3.4.2 with synthetic data).
 std::vector<CaseRow> reproduce_calibration(const std::string& out_dir, bool quick) {
@@ -87,14 +86,15 @@ std::vector<CaseRow> reproduce_calibration(const std::string& out_dir, bool quic
     const Config c = calibration::config_from_json(j, file);
     const Model m(c);
     const FitResult f = calibration::fit(m, true);
-    const nlohmann::json s = calibration::write_outputs(m, f, out_dir + "/" + name,
-                                                        {"reproduce", file}, !quick);
+    const nlohmann::json s =
+        calibration::write_outputs(m, f, out_dir + "/" + name, {"reproduce", file}, !quick);
     CaseRow r;
     r.name = std::string("calibrate ") + name + ": fitted / Table 2 - 1, max over parameters";
     double worst = 0.0;
     std::string which;
     for (const auto& p : s["parameters"]) {
-      const double e = std::abs(p["fitted"].get<double>() / p["material_file_value"].get<double>() - 1.0);
+      const double e =
+          std::abs(p["fitted"].get<double>() / p["material_file_value"].get<double>() - 1.0);
       if (e > worst) {
         worst = e;
         which = p["name"].get<std::string>();

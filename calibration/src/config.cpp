@@ -21,7 +21,9 @@ std::string resolve(const std::string& config_file, const std::string& rel) {
   return (fs::path(config_file).parent_path() / p).lexically_normal().string();
 }
 
-bool is_initial_state_key(const std::string& k) { return k == "p0" || k == "s0" || k == "e0"; }
+bool is_initial_state_key(const std::string& k) {
+  return k == "p0" || k == "s0" || k == "e0";
+}
 
 // The JSON node at a dotted key, or nullptr.
 const nlohmann::json* find_dotted(const nlohmann::json& j, const std::string& key) {
@@ -39,8 +41,9 @@ Column read_column(const JsonReader& cols, const std::string& quantity, bool req
   Column c;
   if (!cols.has(quantity)) {
     if (required)
-      cols.fail(quantity, "missing: an object {\"column\": CSV header, \"unit\": ..., \"sign\": "
-                          "\"compression_positive\" or \"tension_positive\"}");
+      cols.fail(quantity,
+                "missing: an object {\"column\": CSV header, \"unit\": ..., \"sign\": "
+                "\"compression_positive\" or \"tension_positive\"}");
     return c;
   }
   const JsonReader r = cols.object(quantity);
@@ -70,8 +73,9 @@ Column read_column(const JsonReader& cols, const std::string& quantity, bool req
       r.fail("unit", "expected \"percent\" or \"fraction\", got \"" + c.unit + "\"");
   }
   if (!r.has("sign"))
-    r.fail("sign", "sign convention not given: expected \"compression_positive\" or "
-                   "\"tension_positive\"");
+    r.fail("sign",
+           "sign convention not given: expected \"compression_positive\" or "
+           "\"tension_positive\"");
   const std::string s = r.string("sign", "a sign convention");
   if (s == "compression_positive")
     c.compression_positive = true;
@@ -150,9 +154,9 @@ void read_experiment_data(Experiment& e, const std::string& config_file) {
       if (header[i] == c.header) return static_cast<int>(i);
     std::string have;
     for (const auto& h : header) have += (have.empty() ? "" : ", ") + h;
-    throw InputError(config_file, "experiments." + e.name + ".columns." + quantity + ".column",
-                     "column '" + c.header + "' not found in " + e.data_file + " (columns: " +
-                         have + ")");
+    throw InputError(
+        config_file, "experiments." + e.name + ".columns." + quantity + ".column",
+        "column '" + c.header + "' not found in " + e.data_file + " (columns: " + have + ")");
   };
   const int ia = index_of(e.ea, "axial_strain");
   const int iq = index_of(e.q, "deviatoric_stress");
@@ -167,8 +171,7 @@ void read_experiment_data(Experiment& e, const std::string& config_file) {
     e.m_q.push_back(q * e.q.to_si * (e.q.compression_positive ? 1.0 : -1.0));
     e.m_ev.push_back(ev * e.ev.to_si * (e.ev.compression_positive ? 1.0 : -1.0));
   }
-  if (e.m_ea.size() < 2)
-    throw InputError(e.data_file, "", "fewer than 2 complete measured points");
+  if (e.m_ea.size() < 2) throw InputError(e.data_file, "", "fewer than 2 complete measured points");
   for (double a : e.m_ea)
     if (a < 0.0)
       throw InputError(config_file, "experiments." + e.name + ".columns.axial_strain.sign",
@@ -317,7 +320,8 @@ Config config_from_json(const nlohmann::json& j, const std::string& file, bool r
     else
       r.fail("role", "expected \"fit\" or \"predict\", got \"" + role + "\"");
     any_fit = any_fit || e.fit;
-    if (!r.has("columns")) r.fail("columns", "missing: axial_strain, deviatoric_stress (and volumetric_strain)");
+    if (!r.has("columns"))
+      r.fail("columns", "missing: axial_strain, deviatoric_stress (and volumetric_strain)");
     const JsonReader cols = r.object("columns");
     cols.only({"axial_strain", "deviatoric_stress", "volumetric_strain"});
     e.ea = read_column(cols, "axial_strain", true);
@@ -339,8 +343,8 @@ Config config_from_json(const nlohmann::json& j, const std::string& file, bool r
     e.initial = ej[i].at("initial");
     e.stages = ej[i].at("stages");
     if (!e.stages.is_array() || e.stages.empty()) r.fail("stages", "expected a non-empty array");
-    e.shearing_stage = r.integer("shearing_stage", "a 0-based stage index",
-                                 static_cast<int>(e.stages.size()) - 1);
+    e.shearing_stage =
+        r.integer("shearing_stage", "a 0-based stage index", static_cast<int>(e.stages.size()) - 1);
     if (e.shearing_stage < 0 || e.shearing_stage >= static_cast<int>(e.stages.size()))
       r.fail("shearing_stage", "expected an index into stages");
     for (const auto& p : c.parameters) {

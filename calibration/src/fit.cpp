@@ -58,8 +58,10 @@ long evaluate(const Model& m, const std::vector<int>& which, const Bounds& b,
       std::vector<double> v = u;
       double step = (s == 0 ? 1.0 : -1.0) * h[i];
       if (!o.central && v[i] + step > b.hi[i]) step = -step;  // stay inside the bounds
-      if (o.central) v[i] = std::clamp(v[i] + step, b.lo[i], b.hi[i]);
-      else v[i] += step;
+      if (o.central)
+        v[i] = std::clamp(v[i] + step, b.lo[i], b.hi[i]);
+      else
+        v[i] += step;
       shifted[static_cast<std::size_t>(i * per + s)] = v;
     }
   }
@@ -115,14 +117,19 @@ class DriverCost : public ceres::CostFunction {
     const bool want_j = jacobians && jacobians[0];
     std::lock_guard<std::mutex> lock(mu_);
     const bool cached = !cache_u_.empty() && cache_u_ == u;
-    if (!want_j && cached) {
+    if (cached && (!want_j || !cache_j_.empty())) {  // Ceres asks twice at accepted points
       std::copy(cache_r_.begin(), cache_r_.end(), residuals);
+      if (want_j) std::copy(cache_j_.begin(), cache_j_.end(), jacobians[0]);
       return true;
     }
     evaluations_ += evaluate(m_, which_, b_, u, residuals, want_j ? jacobians[0] : nullptr,
                              cached ? cache_r_.data() : nullptr);
     cache_u_ = u;
     cache_r_.assign(residuals, residuals + num_residuals());
+    if (want_j)
+      cache_j_.assign(jacobians[0], jacobians[0] + static_cast<std::size_t>(num_residuals()) * n);
+    else
+      cache_j_.clear();
     return true;
   }
   long evaluations() const { return evaluations_; }
@@ -132,7 +139,7 @@ class DriverCost : public ceres::CostFunction {
   std::vector<int> which_;
   Bounds b_;
   mutable std::mutex mu_;
-  mutable std::vector<double> cache_u_, cache_r_;
+  mutable std::vector<double> cache_u_, cache_r_, cache_j_;
   mutable long evaluations_ = 0;
 };
 
@@ -201,13 +208,15 @@ void uncertainty(const Model& m, const std::vector<double>& x, FitResult& f) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       Hs(i, j) = (d(i) > 0 && d(j) > 0) ? H(i, j) / (d(i) * d(j)) : (i == j ? 1.0 : 0.0);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Hs);
-  const Eigen::VectorXd sv = svd.singularValues();
-  f.condition = sv(n - 1) > 0 ? sv(0) / sv(n - 1) : INFINITY;
-  // covariance sigma^2 (J^T J)^-1, through the scaled pseudo-inverse
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hs);
+  const Eigen::VectorXd ev = es.eigenvalues();  // ascending
+  const double emax = ev(n - 1);
+  f.condition = ev(0) > 0 ? emax / ev(0) : INFINITY;
+  // covariance sigma^2 (J^T J)^-1, through the pseudo-inverse of the unit-diagonal matrix
   Eigen::VectorXd inv(n);
-  for (int i = 0; i < n; ++i) inv(i) = sv(i) > 1e-14 * sv(0) ? 1.0 / sv(i) : 0.0;
-  const Eigen::MatrixXd Hs_inv = svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+  for (int i = 0; i < n; ++i) inv(i) = ev(i) > 1e-14 * emax ? 1.0 / ev(i) : 0.0;
+  const Eigen::MatrixXd Hs_inv =
+      es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
   Eigen::MatrixXd C(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
@@ -270,8 +279,8 @@ FitResult fit(const Model& m, bool quiet) {
       best.cost = c;
       best.x = m.to_x(u);
       for (int i = 0; i < n; ++i)  // bounds hold exactly, also after exp(log)
-        best.x[i] = std::clamp(best.x[i], m.config().parameters[i].lower,
-                               m.config().parameters[i].upper);
+        best.x[i] =
+            std::clamp(best.x[i], m.config().parameters[i].lower, m.config().parameters[i].upper);
       best.x_start = m.to_x(starts[s]);
       best.best_start = static_cast<int>(s);
       best.usable = summary.IsSolutionUsable();

@@ -134,8 +134,8 @@ Simulation Model::simulate(const std::vector<double>& x, int k) const {
       s.ev.push_back(row.ev_stage);
     }
     if (r.failed && r.failure_stage <= stage) {
-      s.message = "driver failure in stage " + std::to_string(r.failure_stage) + ": " +
-                  r.failure_reason;
+      s.message =
+          "driver failure in stage " + std::to_string(r.failure_stage) + ": " + r.failure_reason;
     }
     bool finite = s.ea.size() >= 2;
     for (std::size_t i = 0; i < s.ea.size() && finite; ++i)
@@ -152,8 +152,8 @@ Simulation Model::simulate(const std::vector<double>& x, int k) const {
       for (std::size_t i = 0; i < e.m_ea.size(); ++i)
         if (!std::isfinite(s.q_at[i])) {
           s.ok = false;
-          s.message = "the model curve ends before the measured axial strain " +
-                      std::to_string(e.m_ea[i]);
+          s.message =
+              "the model curve ends before the measured axial strain " + std::to_string(e.m_ea[i]);
           break;
         }
   } catch (const std::exception& ex) {

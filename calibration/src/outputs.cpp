@@ -110,8 +110,7 @@ std::vector<std::string> make_synthetic(const Model& m, const std::string& dir, 
       throw std::runtime_error("synthetic experiment '" + e.name + "' failed: " + s.message);
     std::ostringstream csv;
     csv << "# SYNTHETIC data (not measurements): casmf model of " << c.material_file
-        << ", experiment '" << e.name << "', relative noise " << noise << ", seed " << seed
-        << "\n";
+        << ", experiment '" << e.name << "', relative noise " << noise << ", seed " << seed << "\n";
     csv << e.ea.header << "," << e.q.header;
     if (e.ev.present) csv << "," << e.ev.header;
     csv << "\n";
@@ -193,8 +192,8 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
              << (e.ev.present ? fmt("%.9g", s.ev_at[i]) : "") << ","
              << (e.ev.present ? fmt("%.6g", e.m_ev[i] - s.ev_at[i]) : "") << "\n";
     for (std::size_t i = 0; i < s.ea.size(); ++i)
-      curves << e.name << "," << role << "," << fmt("%.9g", s.ea[i]) << ","
-             << fmt("%.9g", s.q[i]) << "," << fmt("%.9g", s.ev[i]) << "\n";
+      curves << e.name << "," << role << "," << fmt("%.9g", s.ea[i]) << "," << fmt("%.9g", s.q[i])
+             << "," << fmt("%.9g", s.ev[i]) << "\n";
     const Rmse r = rmse(m, s, static_cast<int>(k));
     rm << "| " << e.name << " | " << role << " | " << e.m_ea.size() << " | "
        << fmt("%.4g", r.q / 1e3) << " | " << fmt("%.4f", r.q_rel) << " | "
@@ -232,9 +231,9 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
     const double rel = f.x[i] != 0 ? f.se[i] / std::abs(f.x[i]) : INFINITY;
     md << "| " << p.name << " | " << (p.log_scale ? "log" : "linear") << " | "
        << fmt("%.6g", p.lower) << " | " << fmt("%.6g", p.upper) << " | "
-       << fmt("%.6g", f.x_start[i]) << " | " << fmt("%.6g", f.x[i]) << " | "
-       << fmt("%.3g", f.se[i]) << " | " << fmt("%.3g", rel) << " | " << fmt("%.6g", truth)
-       << " | " << fmt("%+.3e", f.x[i] / truth - 1.0) << " |\n";
+       << fmt("%.6g", f.x_start[i]) << " | " << fmt("%.6g", f.x[i]) << " | " << fmt("%.3g", f.se[i])
+       << " | " << fmt("%.3g", rel) << " | " << fmt("%.6g", truth) << " | "
+       << fmt("%+.3e", f.x[i] / truth - 1.0) << " |\n";
     pars.push_back({{"name", p.name},
                     {"lower", p.lower},
                     {"upper", p.upper},
@@ -248,8 +247,9 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
   }
   md << "\nStandard errors: sqrt of the diagonal of s^2 (J^T J)^-1 at the optimum, J the "
         "finite-difference Jacobian of the normalised residuals, s^2 = sum r^2 / (m - n) = "
-     << fmt("%.4g", f.sigma2) << "; condition number of the unit-diagonal J^T J: "
-     << fmt("%.4g", f.condition) << ".\n\n## Correlation matrix\n\n|   |";
+     << fmt("%.4g", f.sigma2)
+     << "; condition number of the unit-diagonal J^T J: " << fmt("%.4g", f.condition)
+     << ".\n\n## Correlation matrix\n\n|   |";
   for (int i = 0; i < n; ++i) md << " " << c.parameters[i].name << " |";
   md << "\n|---|";
   for (int i = 0; i < n; ++i) md << "---|";

@@ -15,9 +15,9 @@ namespace casmf::calibration {
 // The model's shearing-stage curve of one experiment and its values at the measured strains.
 struct Simulation {
   bool ok = false;
-  std::string message;                  // why it failed
-  std::vector<double> ea, q, ev;        // shearing stage: ea_stage, q, ev_stage (SI, comp. +)
-  std::vector<double> q_at, ev_at;      // at the measured axial strains (NaN where not reached)
+  std::string message;              // why it failed
+  std::vector<double> ea, q, ev;    // shearing stage: ea_stage, q, ev_stage (SI, comp. +)
+  std::vector<double> q_at, ev_at;  // at the measured axial strains (NaN where not reached)
   double seconds = 0.0;
 };
 
@@ -71,13 +71,13 @@ struct FitResult {
   std::vector<double> x, x_start;  // physical values at the optimum and the best start
   std::vector<double> se;          // standard errors (physical units)
   Eigen::MatrixXd correlation;
-  double cost = 0.0;               // 1/2 sum r^2 over the fitted experiments
-  double sigma2 = 0.0;             // residual variance 2 cost / (m - n)
-  double condition = 0.0;          // of J^T J scaled to unit diagonal
+  double cost = 0.0;       // 1/2 sum r^2 over the fitted experiments
+  double sigma2 = 0.0;     // residual variance 2 cost / (m - n)
+  double condition = 0.0;  // of J^T J scaled to unit diagonal
   int iterations = 0, starts = 1, best_start = 0;
   long evaluations = 0, simulations = 0;
   double seconds = 0.0;
-  bool usable = false;             // Ceres returned a usable solution
+  bool usable = false;  // Ceres returned a usable solution
   std::string termination;
   std::vector<double> start_costs;  // final cost from each start
 };

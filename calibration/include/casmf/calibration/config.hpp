@@ -21,7 +21,7 @@ struct FreeParameter {
 struct Column {
   std::string header;
   std::string unit;
-  double to_si = 1.0;        // multiply the CSV value by this
+  double to_si = 1.0;  // multiply the CSV value by this
   bool compression_positive = true;
   bool present = false;
 };
@@ -32,9 +32,9 @@ struct Experiment {
   bool fit = true;        // "role": "fit" or "predict"
   Column ea, q, ev;       // axial strain, deviatoric stress, volumetric strain
   double weight_q = 1.0, weight_ev = 1.0;
-  nlohmann::json initial;         // the driver's `initial` object
-  nlohmann::json stages;          // the driver's stages
-  int shearing_stage = -1;        // 0-based index into stages (default: the last)
+  nlohmann::json initial;   // the driver's `initial` object
+  nlohmann::json stages;    // the driver's stages
+  int shearing_stage = -1;  // 0-based index into stages (default: the last)
   // Measured points in the model's convention (compression-positive, SI); filled by loading.
   std::vector<double> m_ea, m_q, m_ev;
 };
@@ -54,8 +54,8 @@ struct SolverOptions {
 
 struct Config {
   std::string file, name;
-  std::string material_file;       // resolved
-  nlohmann::json material;         // the starting material object (overrides merged)
+  std::string material_file;  // resolved
+  nlohmann::json material;    // the starting material object (overrides merged)
   std::vector<FreeParameter> parameters;
   std::vector<Experiment> experiments;
   SolverOptions solver;
