@@ -47,8 +47,11 @@ std::vector<double> Model::to_u(const std::vector<double>& x) const {
 
 std::vector<double> Model::to_x(const std::vector<double>& u) const {
   std::vector<double> x(u.size());
-  for (std::size_t i = 0; i < u.size(); ++i)
-    x[i] = cfg_.parameters[i].log_scale ? std::exp(u[i]) : u[i] * ref_[i];
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    const FreeParameter& p = cfg_.parameters[i];
+    x[i] = p.log_scale ? std::exp(u[i]) : u[i] * ref_[i];
+    x[i] = std::clamp(x[i], p.lower, p.upper);  // rounding of exp(log(bound)) stays inside
+  }
   return x;
 }
 
