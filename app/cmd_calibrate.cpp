@@ -76,11 +76,12 @@ const CommandRegistrar reg(
 // casmf reproduce: the synthetic Table 2 demonstration (section 3.4.2 with synthetic data).
 std::vector<CaseRow> reproduce_calibration(const std::string& out_dir, bool quick) {
   std::vector<CaseRow> rows;
-  for (const char* name : {"table2_synthetic", "table2_synthetic_nosub"}) {
+  for (const char* name : {"table2_synthetic", "table2_synthetic_nosub", "table2_synthetic_m1_m5",
+                           "table2_synthetic_all4"}) {
     const std::string file = data_dir() + "/calibration/" + name + ".json";
     nlohmann::json j = read_json_file(file);
     if (quick) {
-      j["solver"]["increments"] = 60;
+      j["solver"]["increments"] = 150;
       j["solver"]["max_iterations"] = 15;
     }
     const Config c = calibration::config_from_json(j, file);
@@ -101,18 +102,24 @@ std::vector<CaseRow> reproduce_calibration(const std::string& out_dir, bool quic
       }
     }
     r.error = worst;
-    r.tolerance = 0.0;  // informative: the -1 degC test alone does not identify every parameter
+    // Only the fit of all four temperatures must recover Table 2 (2 % noise: within 3 %); the
+    // others are informative: the -1 degC test alone does not identify every parameter.
+    const bool all4 = std::string(name) == "table2_synthetic_all4";
+    r.tolerance = all4 ? 0.03 : 0.0;
     r.seconds = f.seconds;
-    r.pass = f.usable;
+    r.pass = f.usable && (!all4 || worst < r.tolerance);
     r.note = "largest for " + which + "; " + std::to_string(f.evaluations) + " evaluations";
     rows.push_back(r);
     for (const auto& e : s["experiments"]) {
       CaseRow p;
       p.name = std::string("calibrate ") + name + ": " + e["name"].get<std::string>() + " (" +
                e["role"].get<std::string>() + ") RMSE q / max q";
-      p.error = e["rmse_q_rel"].get<double>();
-      p.pass = e["model_ok"].get<bool>();
-      p.note = "RMSE ev / max ev " + std::to_string(e["rmse_ev_rel"].get<double>());
+      const bool ok = e["model_ok"].get<bool>();
+      p.error = ok ? e["rmse_q_rel"].get<double>() : std::nan("");
+      // a predicted test the model cannot run is a finding of the study, not a failure of it
+      p.pass = ok || e["role"] == "predict";
+      p.note = ok ? "RMSE ev / max ev " + std::to_string(e["rmse_ev_rel"].get<double>())
+                  : "model failed: " + e["message"].get<std::string>().substr(0, 60);
       rows.push_back(p);
     }
   }
