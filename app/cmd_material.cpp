@@ -121,11 +121,11 @@ const BenchRegistrar bench_reg({"material", "bench material [--material FILE] [-
 std::vector<CaseRow> library_demo(const std::string& out_dir, bool quick) {
   const Material M = load_material(data_dir() + "/params/table1.json");
   const CasmfModel m(M.params);
-  const double T = 273.15 - 3.0;
+  const double T = 273.15 - 1.0;  // si = 1.12 MPa, below s0 = 1.2 MPa
   const double si = m.suction(T);
   const MaterialState s0 = m.initial_state(-1e5 * identity6(), 0.65e6, 1.2e6, 1.21, si);
   Vec6 total;
-  total << 0.01, 0.01, -0.06, 0, 0, 0;  // compression with lateral expansion
+  total << 0.02, 0.02, -0.06, 0, 0, 0;  // shear-dominated compression, away from the Rowe corner
   auto run_implicit = [&](int n, double& secs) {
     MaterialState s = s0;
     StepInput in;
@@ -161,7 +161,7 @@ std::vector<CaseRow> library_demo(const std::string& out_dir, bool quick) {
     r.tolerance = n == 10 ? 5e-2 : (n == 100 ? 5e-3 : 5e-4);
     r.seconds = secs;
     r.pass = ref.ok && r.error < r.tolerance;
-    r.note = "Table 1, -3 degC, ref " + std::to_string(ref.substeps) + " substeps in " +
+    r.note = "Table 1, -1 degC, ref " + std::to_string(ref.substeps) + " substeps in " +
              std::to_string(tref) + " s";
     rows.push_back(r);
   }

@@ -350,6 +350,10 @@ MaterialState CasmfModel::initial_state(const Vec6& sig, double p0, double s0, d
   if (!(p0 > 0.0)) throw ParameterError("initial.p0", "expected a positive p0* (Pa)");
   if (!(e > 0.0)) throw ParameterError("initial.e0", "expected a positive void ratio (-)");
   if (!(s0 >= 0.0)) throw ParameterError("initial.s0", "expected a non-negative s0 (Pa)");
+  if (!(si <= s0))
+    throw ParameterError("initial.s0",
+                         "expected s0 >= the initial suction si = " + std::to_string(si) +
+                             " Pa (s0 is the largest suction the soil has seen)");
   const double R = ratio_through(sig, p0, si);
   if (!std::isfinite(R))
     throw ParameterError("initial", "the stress is in tension beyond ps = kt si (p* + ps <= 0)");

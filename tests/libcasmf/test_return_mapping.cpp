@@ -200,3 +200,18 @@ TEST(ReturnMapping, ConvergesToTheExplicitReference) {
   }
   EXPECT_LT(prev, 2e-3);
 }
+
+TEST(ReturnMapping, InitialStatesAreChecked) {
+  const CasmfModel m(table("table1").params);
+  // outside the reference surface
+  EXPECT_THROW(m.initial_state(-2e6 * identity6(), 0.65e6, 1.2e6, 1.21, 0.0), ParameterError);
+  // tension beyond ps
+  EXPECT_THROW(m.initial_state(1e5 * identity6(), 0.65e6, 1.2e6, 1.21, 0.5e6), ParameterError);
+  // suction above the SI threshold: s0 is the largest suction seen
+  try {
+    m.initial_state(-1e5 * identity6(), 0.65e6, 1.2e6, 1.21, 3.4e6);
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "initial.s0");
+  }
+}

@@ -50,7 +50,6 @@ MaterialState sheared(const CasmfModel& m, double si, double p = 2e5) {
   return s;
 }
 
-
 }  // namespace
 
 TEST(Tangent, ElasticStep) {
@@ -107,8 +106,8 @@ TEST(Tangent, NearApex) {
   // a state close to the tension apex: P = p* + ps = 2 % of ps
   MaterialState s = m.initial_state(voigt(0.98 * ps, 0.98 * ps, 0.98 * ps - 600, 0, 0, 0), 0.65e6,
                                     2.5e6, 1.21, si);
-  check({"near apex", P, s, at_suction(voigt(0, 0, -2e-6, 0, 0, 0), si, si), Status::plastic,
-         false});
+  check(
+      {"near apex", P, s, at_suction(voigt(0, 0, -2e-6, 0, 0, 0), si, si), Status::plastic, false});
 }
 
 TEST(Tangent, TemperatureSensitivity) {
