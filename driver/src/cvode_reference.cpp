@@ -36,6 +36,14 @@ MaterialState state_of(const double* y) {
   return s;
 }
 
+// Solid-phase stress of the stress-controlled components at pseudo-time t of the stage.
+void impose_controls(const StagePlan& pl, const CasmfParams& P, double t, Vec6& sig) {
+  const double si = P.sfcc.cc.suction(pl.T_start + t * (pl.T_end - pl.T_start));
+  const double Srsi = P.sfcc.from_suction(si).Sr * si;
+  for (int i = 0; i < 6; ++i)
+    if (pl.mode[i] == Mode::stress) sig[i] = pl.start[i] + t * pl.delta[i] - (i < 3 ? Srsi : 0.0);
+}
+
 // Rates at pseudo-time t of the stage; false when the stress controls cannot be solved.
 bool rates(Ode& o, double t, const double* y, double* yd) {
   const CasmfParams& P = *o.P;
@@ -50,6 +58,10 @@ bool rates(Ode& o, double t, const double* y, double* yd) {
   const double v = o.v0 * std::exp(-volumetric_strain(eps));
   MaterialState s = state_of(y);
   s.e = v - 1.0;
+  // The stress-controlled components are known functions of t: use them, not their integrated
+  // values, whose drift would otherwise grow a spurious q on an isotropic path (and rate_form
+  // switches to the Rowe vertex flow as soon as q exceeds round-off).
+  impose_controls(pl, P, t, s.sig);
   // SI active (s0 follows si): the integrated s0 drifts from si by the integration error, which
   // would switch the mechanism off and on; within 1e-6 relative, s0 is taken equal to si.
   if (dsi > 0.0 && si > 0.0 && s.s0 > si && s.s0 < si * (1.0 + 1e-6)) s.s0 = si;
@@ -97,6 +109,14 @@ bool rates(Ode& o, double t, const double* y, double* yd) {
       if (!dx.allFinite()) return false;
       for (int k = 0; k < ns; ++k) d[S[k]] -= dx[k];
       r = eval(d);
+      // rate_form is linear in d within a loading branch: once the Newton step is at round-off
+      // level the residual is as small as the cancellation in dsig allows
+      if (dx.cwiseAbs().maxCoeff() <= 1e-13 * std::max(d.cwiseAbs().maxCoeff(), 1e-300)) {
+        double fm = 0.0;
+        for (int k = 0; k < ns; ++k) fm = std::max(fm, std::abs(r.dsig[S[k]] - target[k]));
+        ok = fm <= 1e-8 * scale;
+        break;
+      }
     }
     if (!ok) return false;
     o.last = d;
@@ -218,6 +238,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
         const MaterialState keep = s;
         (void)keep;
         s = state_of(yp);
+        impose_controls(o.plan, P, tret, s.sig);
         for (int c = 0; c < 6; ++c) eps[c] = yp[11 + c];
         T = o.plan.T_start + tret * (o.plan.T_end - o.plan.T_start);
         ++step;
@@ -237,6 +258,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
         break;
       }
       s = state_of(yp);
+      impose_controls(o.plan, P, tout, s.sig);
       for (int c = 0; c < 6; ++c) eps[c] = yp[11 + c];
       T = o.plan.T_start + tout * (o.plan.T_end - o.plan.T_start);
       ++step;

@@ -38,7 +38,10 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
   std::string cmd = py;
   cmd += ' ';
   cmd += quote(std::string(CASMF_DRIVER_SCRIPTS_DIR) + "/" + script);
-  for (const auto& a : args) cmd += " " + quote(a);
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += quote(a);
+  }
   cmd += " >/dev/null";
   const int rc = std::system(cmd.c_str());
   if (rc != 0) std::fprintf(stderr, "casmf: %s exited with %d\n", script.c_str(), rc);
