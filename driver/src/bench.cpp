@@ -4,20 +4,22 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace casmf::driver {
 
 WorkPrecision compare(const PathResult& run, int increments, const PathResult& ref,
                       int ref_points) {
   WorkPrecision w;
+  if (increments <= 0 || ref_points % increments != 0)
+    throw std::invalid_argument("compare: the reference's points per stage (" +
+                                std::to_string(ref_points) + ") are not a multiple of " +
+                                std::to_string(increments) + " increments per stage");
   const int stride = ref_points / increments;
-  // reference rows by (stage, k)
-  double tcut = 2.0;
-  if (ref.failed) {
-    const Row& f = ref.rows.back();
-    long first = ref.stages[size_t(ref.failure_stage - 1)].first_step;
-    tcut = 0.95 * double(f.step - first) / ref_points;
-  }
+  // on a failing reference, the failing stage is compared up to 0.95 of the stage fraction at
+  // which the reference failed
+  const double tcut = ref.failed ? 0.95 * ref.failure_t : 2.0;
   double qmax = 0, evmax = 0, sq = 0, sev = 0, mq = 0, mev = 0;
   long n = 0;
   std::vector<std::pair<const Row*, const Row*>> pairs;

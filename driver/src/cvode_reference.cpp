@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "casmf/driver/reference.hpp"
 #include "casmf/explicit_reference.hpp"
@@ -142,6 +143,12 @@ int rhs(sunrealtype t, N_Vector y, N_Vector yd, void* user) {
   return 0;
 }
 
+// CVODE's messages are kept (the last one goes into the failure reason), not printed: the end of
+// a stage at a loss of controllability is an expected outcome.
+void keep_message(int code, const char*, const char*, char* msg, void* data) {
+  if (code < 0 || code == CV_WARNING) *static_cast<std::string*>(data) = msg;
+}
+
 }  // namespace
 
 PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt) {
@@ -194,6 +201,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
   SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
   void* mem = CVodeCreate(CV_BDF, ctx);
   long step = 0;
+  std::string cvode_message;
   for (size_t k = 0; k < spec.stages.size() && !res.failed; ++k) {
     const Stage& st = spec.stages[k];
     StageOutcome& so = res.stages[k];
@@ -218,6 +226,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
     if (k == 0) {
       CVodeInit(mem, rhs, 0.0, y);
       CVodeSetLinearSolver(mem, LS, A);
+      CVodeSetErrHandlerFn(mem, keep_message, &cvode_message);
     } else {
       CVodeReInit(mem, 0.0, y);
     }
@@ -235,8 +244,6 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
       if (flag < 0) {  // cannot proceed: controls lost (or CVODE failed)
         double tcur = tret;
         CVodeGetCurrentTime(mem, &tcur);
-        const MaterialState keep = s;
-        (void)keep;
         s = state_of(yp);
         impose_controls(o.plan, P, tret, s.sig);
         for (int c = 0; c < 6; ++c) eps[c] = yp[11 + c];
@@ -247,16 +254,21 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
         res.failure_is_error = !st.stop_on_failure;
         res.failure_stage = int(k) + 1;
         res.failure_T = T;
+        res.failure_t = tret;
         res.failure_si = model.suction(T);
         res.failure_ea = -eps[2];
         res.failure_eq = deviatoric_strain(eps);
-        res.failure_reason = std::string("CVODE flag ") + std::to_string(flag) +
-                             (o.control_failed ? " (stress controls not solvable)" : "") +
-                             " at t = " + std::to_string(tret);
+        res.failure_reason =
+            (o.control_failed ? std::string("stress controls not solvable (loss of "
+                                            "controllability); ")
+                              : std::string()) +
+            "CVODE flag " + std::to_string(flag) + " at " + std::to_string(tret) +
+            " of the stage: " + cvode_message;
         so.end = "failed";
         so.message = res.failure_reason;
         break;
       }
+      o.control_failed = false;  // recovered from, if it happened
       s = state_of(yp);
       impose_controls(o.plan, P, tout, s.sig);
       for (int c = 0; c < 6; ++c) eps[c] = yp[11 + c];

@@ -405,6 +405,7 @@ PathResult Runner::run() {
         res.failure_is_error = !st.stop_on_failure;
         res.failure_stage = si_idx;
         res.failure_T = T_;
+        res.failure_t = t;
         res.failure_si = model_.suction(T_);
         res.failure_ea = -eps_[2];
         res.failure_eq = deviatoric_strain(eps_);

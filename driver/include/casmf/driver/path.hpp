@@ -96,6 +96,7 @@ struct PathResult {
   bool failure_is_error = false;  // the failing stage did not declare on_failure: stop
   int failure_stage = 0;
   double failure_si = 0.0, failure_T = 0.0, failure_ea = 0.0, failure_eq = 0.0;
+  double failure_t = 0.0;  // fraction of the failing stage reached (pseudo-time of the stage)
   std::string failure_reason;
   long newton_iterations = 0;
   double seconds = 0.0;
