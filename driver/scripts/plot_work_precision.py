@@ -14,10 +14,13 @@ rows = list(csv.DictReader(open(os.path.join(d, "work_precision.csv"))))
 fig, axs = plt.subplots(1, 2, figsize=(10, 4.2))
 for ax, key in zip(axs, ("max_err_q", "max_err_ev")):
     for method, mk in (("implicit", "o-"), ("explicit", "s--")):
-        pts = [(float(r["wall_time_s"]), float(r[key])) for r in rows
-               if r["method"] == method and float(r[key]) > 0]
+        sel = [r for r in rows if r["method"] == method and float(r[key]) > 0]
+        pts = [(float(r["wall_time_s"]), float(r[key])) for r in sel]
         if pts:
             ax.loglog([p[0] for p in pts], [p[1] for p in pts], mk, label=method)
+            for r, p in zip(sel, pts):  # increments per stage, or the explicit tolerance
+                text = r["increments_per_stage"] if method == "implicit" else r["tolerance"]
+                ax.annotate(text, p, textcoords="offset points", xytext=(4, 4), fontsize=7)
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel(key.replace("_", " ") + " (relative to CVODE, rtol 1e-10)")
     ax.grid(True, which="both", alpha=0.3)
