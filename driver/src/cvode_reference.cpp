@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "casmf/driver/reference.hpp"
 #include "casmf/explicit_reference.hpp"
@@ -36,6 +37,14 @@ MaterialState state_of(const double* y) {
   return s;
 }
 
+// Solid-phase stress of the stress-controlled components at pseudo-time t of the stage.
+void impose_controls(const StagePlan& pl, const CasmfParams& P, double t, Vec6& sig) {
+  const double si = P.sfcc.cc.suction(pl.T_start + t * (pl.T_end - pl.T_start));
+  const double Srsi = P.sfcc.from_suction(si).Sr * si;
+  for (int i = 0; i < 6; ++i)
+    if (pl.mode[i] == Mode::stress) sig[i] = pl.start[i] + t * pl.delta[i] - (i < 3 ? Srsi : 0.0);
+}
+
 // Rates at pseudo-time t of the stage; false when the stress controls cannot be solved.
 bool rates(Ode& o, double t, const double* y, double* yd) {
   const CasmfParams& P = *o.P;
@@ -50,6 +59,10 @@ bool rates(Ode& o, double t, const double* y, double* yd) {
   const double v = o.v0 * std::exp(-volumetric_strain(eps));
   MaterialState s = state_of(y);
   s.e = v - 1.0;
+  // The stress-controlled components are known functions of t: use them, not their integrated
+  // values, whose drift would otherwise grow a spurious q on an isotropic path (and rate_form
+  // switches to the Rowe vertex flow as soon as q exceeds round-off).
+  impose_controls(pl, P, t, s.sig);
   // SI active (s0 follows si): the integrated s0 drifts from si by the integration error, which
   // would switch the mechanism off and on; within 1e-6 relative, s0 is taken equal to si.
   if (dsi > 0.0 && si > 0.0 && s.s0 > si && s.s0 < si * (1.0 + 1e-6)) s.s0 = si;
@@ -97,6 +110,14 @@ bool rates(Ode& o, double t, const double* y, double* yd) {
       if (!dx.allFinite()) return false;
       for (int k = 0; k < ns; ++k) d[S[k]] -= dx[k];
       r = eval(d);
+      // rate_form is linear in d within a loading branch: once the Newton step is at round-off
+      // level the residual is as small as the cancellation in dsig allows
+      if (dx.cwiseAbs().maxCoeff() <= 1e-13 * std::max(d.cwiseAbs().maxCoeff(), 1e-300)) {
+        double fm = 0.0;
+        for (int k = 0; k < ns; ++k) fm = std::max(fm, std::abs(r.dsig[S[k]] - target[k]));
+        ok = fm <= 1e-8 * scale;
+        break;
+      }
     }
     if (!ok) return false;
     o.last = d;
@@ -120,6 +141,12 @@ int rhs(sunrealtype t, N_Vector y, N_Vector yd, void* user) {
     return 1;  // recoverable: CVODE retries with a smaller step
   }
   return 0;
+}
+
+// CVODE's messages are kept (the last one goes into the failure reason), not printed: the end of
+// a stage at a loss of controllability is an expected outcome.
+void keep_message(int code, const char*, const char*, char* msg, void* data) {
+  if (code < 0 || code == CV_WARNING) *static_cast<std::string*>(data) = msg;
 }
 
 }  // namespace
@@ -174,6 +201,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
   SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
   void* mem = CVodeCreate(CV_BDF, ctx);
   long step = 0;
+  std::string cvode_message;
   for (size_t k = 0; k < spec.stages.size() && !res.failed; ++k) {
     const Stage& st = spec.stages[k];
     StageOutcome& so = res.stages[k];
@@ -198,6 +226,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
     if (k == 0) {
       CVodeInit(mem, rhs, 0.0, y);
       CVodeSetLinearSolver(mem, LS, A);
+      CVodeSetErrHandlerFn(mem, keep_message, &cvode_message);
     } else {
       CVodeReInit(mem, 0.0, y);
     }
@@ -215,9 +244,8 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
       if (flag < 0) {  // cannot proceed: controls lost (or CVODE failed)
         double tcur = tret;
         CVodeGetCurrentTime(mem, &tcur);
-        const MaterialState keep = s;
-        (void)keep;
         s = state_of(yp);
+        impose_controls(o.plan, P, tret, s.sig);
         for (int c = 0; c < 6; ++c) eps[c] = yp[11 + c];
         T = o.plan.T_start + tret * (o.plan.T_end - o.plan.T_start);
         ++step;
@@ -226,17 +254,23 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
         res.failure_is_error = !st.stop_on_failure;
         res.failure_stage = int(k) + 1;
         res.failure_T = T;
+        res.failure_t = tret;
         res.failure_si = model.suction(T);
         res.failure_ea = -eps[2];
         res.failure_eq = deviatoric_strain(eps);
-        res.failure_reason = std::string("CVODE flag ") + std::to_string(flag) +
-                             (o.control_failed ? " (stress controls not solvable)" : "") +
-                             " at t = " + std::to_string(tret);
+        res.failure_reason =
+            (o.control_failed ? std::string("stress controls not solvable (loss of "
+                                            "controllability); ")
+                              : std::string()) +
+            "CVODE flag " + std::to_string(flag) + " at " + std::to_string(tret) +
+            " of the stage: " + cvode_message;
         so.end = "failed";
         so.message = res.failure_reason;
         break;
       }
+      o.control_failed = false;  // recovered from, if it happened
       s = state_of(yp);
+      impose_controls(o.plan, P, tout, s.sig);
       for (int c = 0; c < 6; ++c) eps[c] = yp[11 + c];
       T = o.plan.T_start + tout * (o.plan.T_end - o.plan.T_start);
       ++step;
