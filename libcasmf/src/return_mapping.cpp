@@ -278,8 +278,7 @@ bool finite_state(const MaterialState& s) {
 // A purely elastic step in closed form: stress and tangent without the Newton machinery.
 // Duals carry d/d eps_v (direction 0) and d/d si (direction 1, through Sr).
 void elastic_step_closed_form(const Ctx& c, const MaterialState& n, const StepInput& in,
-                              const Vec6& sn, const Vec6& de, double si1, double dsi_dT,
-                              StepResult& out) {
+                              const Vec6& sn, const Vec6& de, double dsi_dT, StepResult& out) {
   using D2 = Dual<2>;
   const CasmfParams& P = *c.P;
   const D2 eps = D2::variable(c.z[0], 0);
@@ -523,7 +522,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
   Eval<D4> E;
   if (!c.lc && !c.si) {
-    elastic_step_closed_form(c, n, in, sn, de, si1, dsi_dT, out);
+    elastic_step_closed_form(c, n, in, sn, de, dsi_dT, out);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
     out.step_factor = 2.0;
     return out;
