@@ -5,9 +5,7 @@
 
 namespace casmf {
 
-namespace {
-
-FreezingCurve read_sfcc(const JsonReader& r, const ClausiusClapeyron& cc) {
+FreezingCurve freezing_curve_from_json(const JsonReader& r, const ClausiusClapeyron& cc) {
   FreezingCurve c;
   c.cc = cc;
   const std::string type = r.string("type", "a freezing-curve type");
@@ -40,8 +38,6 @@ FreezingCurve read_sfcc(const JsonReader& r, const ClausiusClapeyron& cc) {
   }
   return c;
 }
-
-}  // namespace
 
 Material material_from_json(const nlohmann::json& j, const std::string& file) {
   const JsonReader r(j, file);
@@ -93,7 +89,7 @@ Material material_from_json(const nlohmann::json& j, const std::string& file) {
   cc.Tf = kZeroCelsius + r.number("Tf_C", "the freezing point (degC)");
   cc.Lf = r.number("Lf", "the latent heat of fusion (J/kg)");
   cc.rho_i = r.number("rho_i", "the ice density (kg/m^3)");
-  P.sfcc = read_sfcc(r.object("sfcc"), cc);
+  P.sfcc = freezing_curve_from_json(r.object("sfcc"), cc);
   try {
     P.validate();
   } catch (const ParameterError& e) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "casmf/io/json_reader.hpp"
 #include "casmf/parameters.hpp"
 #include "casmf/relations/permeability.hpp"
 #include "casmf/relations/thermal.hpp"
@@ -29,6 +30,8 @@ struct Material {
 // Parses and validates; `file` names the origin in messages. Throws InputError.
 Material material_from_json(const nlohmann::json& j, const std::string& file);
 Material load_material(const std::string& path);
+// The `sfcc` object of a material file (also used by SPH scenes); cc gives Tf, Lf and rho_i.
+FreezingCurve freezing_curve_from_json(const JsonReader& r, const ClausiusClapeyron& cc);
 // The inverse, for calibrated files: a complete material file.
 nlohmann::json material_to_json(const Material& m);
 

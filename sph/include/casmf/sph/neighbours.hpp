@@ -1,0 +1,121 @@
+// Cell-linked neighbour lists in compressed rows. Cells of side 2h are filled serially in index
+// order, and each particle gathers from its 3^D surrounding cells in a fixed order, so the list
+// (and every sum over it) is the same for any thread count.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "casmf/sph/particles.hpp"
+
+namespace casmf::sph {
+
+struct NeighbourList {
+  std::vector<std::int64_t> offset;  // neighbours of i: index[offset[i] .. offset[i+1])
+  std::vector<std::int32_t> index;
+  std::size_t rows() const { return offset.empty() ? 0 : offset.size() - 1; }
+  std::size_t pairs() const { return index.size(); }
+  double mean() const { return rows() ? double(pairs()) / double(rows()) : 0.0; }
+  std::size_t max() const {
+    std::size_t m = 0;
+    for (std::size_t i = 0; i + 1 < offset.size(); ++i)
+      m = std::max<std::size_t>(m, std::size_t(offset[i + 1] - offset[i]));
+    return m;
+  }
+};
+
+// Neighbours (j != i, |x_i - x_j| < radius) of the first n_rows particles among all particles.
+template <int D>
+NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double radius) {
+  const std::size_t N = P.size();
+  NeighbourList L;
+  L.offset.assign(n_rows + 1, 0);
+  if (N == 0) return L;
+  std::array<double, D> lo, hi;
+  std::array<long, D> nc;
+  for (int m = 0; m < D; ++m) {
+    const auto [a, b] = std::minmax_element(P.x[m].begin(), P.x[m].end());
+    lo[m] = *a;
+    hi[m] = *b;
+    nc[m] = std::max(1L, long(std::floor((hi[m] - lo[m]) / radius)) + 1);
+  }
+  auto cell_of = [&](std::size_t i) {
+    std::array<long, D> c;
+    for (int m = 0; m < D; ++m)
+      c[m] = std::min(nc[m] - 1, long(std::floor((P.x[m][i] - lo[m]) / radius)));
+    return c;
+  };
+  auto flat = [&](const std::array<long, D>& c) {
+    long f = 0;
+    for (int m = D - 1; m >= 0; --m) f = f * nc[m] + c[m];
+    return f;
+  };
+  long ncell = 1;
+  for (int m = 0; m < D; ++m) ncell *= nc[m];
+  // counting sort of particles by cell, stable in particle index
+  std::vector<std::int64_t> start(ncell + 1, 0);
+  std::vector<std::int32_t> cell(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    cell[i] = std::int32_t(flat(cell_of(i)));
+    ++start[cell[i] + 1];
+  }
+  for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  std::vector<std::int32_t> sorted(N);
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < N; ++i) sorted[fill[cell[i]]++] = std::int32_t(i);
+  }
+  const double r2 = radius * radius;
+  // Visits the neighbours of i in a fixed order; f(j) for each.
+  auto visit = [&](std::size_t i, auto&& f) {
+    const std::array<long, D> c = cell_of(i);
+    std::array<long, D> d;
+    d.fill(-1);
+    while (true) {
+      std::array<long, D> cc;
+      bool inside = true;
+      for (int m = 0; m < D; ++m) {
+        cc[m] = c[m] + d[m];
+        inside = inside && cc[m] >= 0 && cc[m] < nc[m];
+      }
+      if (inside) {
+        const long f0 = flat(cc);
+        for (std::int64_t k = start[f0]; k < start[f0 + 1]; ++k) {
+          const std::int32_t j = sorted[k];
+          if (std::size_t(j) == i) continue;
+          double s = 0.0;
+          for (int m = 0; m < D; ++m) {
+            const double dx = P.x[m][j] - P.x[m][i];
+            s += dx * dx;
+          }
+          if (s < r2) f(j);
+        }
+      }
+      int m = 0;
+      for (; m < D; ++m) {
+        if (++d[m] <= 1) break;
+        d[m] = -1;
+      }
+      if (m == D) break;
+    }
+  };
+  std::vector<std::int64_t> count(n_rows, 0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(n_rows); ++i) {
+    std::int64_t n = 0;
+    visit(std::size_t(i), [&](std::int32_t) { ++n; });
+    count[i] = n;
+  }
+  for (std::size_t i = 0; i < n_rows; ++i) L.offset[i + 1] = L.offset[i] + count[i];
+  L.index.resize(L.offset[n_rows]);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < std::int64_t(n_rows); ++i) {
+    std::int64_t k = L.offset[i];
+    visit(std::size_t(i), [&](std::int32_t j) { L.index[k++] = j; });
+  }
+  return L;
+}
+
+}  // namespace casmf::sph

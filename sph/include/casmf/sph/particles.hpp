@@ -1,0 +1,67 @@
+// Particles as a structure of arrays. Geometry is always present; physics fields are allocated
+// only when a scene activates the physics that needs them (allocate_thermal, later hydraulic
+// and mechanical), so memory follows the scene.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace casmf::sph {
+
+// real: carries the equations; mirror: a virtual copy of a real particle reflected across a
+// zero-flux plane; dummy: a fixed boundary-layer particle with prescribed values.
+enum class Kind : std::uint8_t { real = 0, mirror = 1, dummy = 2 };
+
+template <int D>
+struct Particles {
+  std::array<std::vector<double>, D> x;  // positions, m
+  std::vector<double> V;                 // volumes, m^D
+  std::vector<Kind> kind;
+  std::vector<std::int32_t> source;    // mirror: the real particle copied; else -1
+  std::vector<std::int32_t> material;  // index into the scene's materials
+
+  // thermal fields
+  std::vector<double> T;              // temperature, K
+  std::vector<double> lambda;         // conductivity at T, W/m/K
+  std::vector<std::uint8_t> fixed_T;  // 1: prescribed temperature (dummy or free surface)
+
+  std::size_t size() const { return V.size(); }
+  std::size_t n_real = 0;  // real particles come first: indices [0, n_real)
+
+  std::size_t add(const std::array<double, D>& p, double vol, Kind k, int src, int mat) {
+    for (int m = 0; m < D; ++m) x[m].push_back(p[m]);
+    V.push_back(vol);
+    kind.push_back(k);
+    source.push_back(src);
+    material.push_back(mat);
+    if (!T.empty() || thermal_) {
+      T.push_back(0.0);
+      lambda.push_back(0.0);
+      fixed_T.push_back(0);
+    }
+    return V.size() - 1;
+  }
+  std::array<double, D> pos(std::size_t i) const {
+    std::array<double, D> p;
+    for (int m = 0; m < D; ++m) p[m] = x[m][i];
+    return p;
+  }
+  void allocate_thermal() {
+    thermal_ = true;
+    T.assign(size(), 0.0);
+    lambda.assign(size(), 0.0);
+    fixed_T.assign(size(), 0);
+  }
+  bool thermal() const { return thermal_; }
+  // Bytes held per particle by the arrays above (capacity ignored).
+  double bytes_per_particle() const {
+    double b = D * 8.0 + 8.0 + 1.0 + 4.0 + 4.0;
+    if (thermal_) b += 8.0 + 8.0 + 1.0;
+    return b;
+  }
+
+ private:
+  bool thermal_ = false;
+};
+
+}  // namespace casmf::sph

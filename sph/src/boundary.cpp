@@ -1,0 +1,130 @@
+#include "casmf/sph/boundary.hpp"
+
+#include <cmath>
+
+#include "casmf/relations/suction.hpp"
+
+namespace casmf::sph {
+
+namespace {
+
+bool inside_polygon(const std::vector<std::array<double, 2>>& v, double x, double y) {
+  bool in = false;
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+    if ((v[i][1] > y) != (v[j][1] > y) &&
+        x < (v[j][0] - v[i][0]) * (y - v[i][1]) / (v[j][1] - v[i][1]) + v[i][0])
+      in = !in;
+  }
+  return in;
+}
+
+}  // namespace
+
+double initial_T_C(const Scene& s, double x, double y) {
+  double T = s.T0_C;
+  for (const InitialRegion& r : s.regions)  // later regions win
+    if (x >= r.box[0] && x <= r.box[2] && y >= r.box[1] && y <= r.box[3]) T = r.T_C;
+  return T;
+}
+
+BuiltParticles build_particles(const Scene& s) {
+  BuiltParticles B;
+  Particles<2>& P = B.P;
+  P.allocate_thermal();
+  const double dx = s.dx, vol = dx * dx, h = s.h_ratio * dx, reach = 2.0 * h;
+  std::vector<int> body_of;
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    const BodySpec& body = s.bodies[b];
+    const long nx = std::lround((body.box[2] - body.box[0]) / dx);
+    const long ny = std::lround((body.box[3] - body.box[1]) / dx);
+    for (long iy = 0; iy < std::max(1L, ny); ++iy)
+      for (long ix = 0; ix < std::max(1L, nx); ++ix) {
+        const double x = body.box[0] + (ix + 0.5) * dx, y = body.box[1] + (iy + 0.5) * dx;
+        if (body.polygon && !inside_polygon(body.vertices, x, y)) continue;
+        int mat = body.material;
+        for (const Layer& l : body.layers)
+          if (y >= l.y_min && y < l.y_max) mat = l.material;
+        const std::size_t i = P.add({x, y}, vol, Kind::real, -1, mat);
+        P.T[i] = kZeroCelsius + initial_T_C(s, x, y);
+        body_of.push_back(int(b));
+      }
+  }
+  P.n_real = P.size();
+  const int layers = int(std::ceil(reach / dx - 1e-9));
+  // dummy layers on prescribed-temperature faces, along the face and past its corners
+  for (const BoundarySpec& bc : s.boundaries) {
+    if (bc.type != BoundarySpec::Type::temperature) continue;
+    const BodySpec& body = s.bodies[bc.body];
+    const bool along_y = bc.side == Side::x_min || bc.side == Side::x_max;
+    const double a0 = along_y ? body.box[1] : body.box[0];
+    const double a1 = along_y ? body.box[3] : body.box[2];
+    const long n = std::lround((a1 - a0) / dx);
+    for (int l = 0; l < layers; ++l)
+      for (long k = 0; k < n; ++k) {
+        const double a = a0 + (k + 0.5) * dx;
+        double x = 0, y = 0;
+        switch (bc.side) {
+          case Side::x_min:
+            x = body.box[0] - (l + 0.5) * dx, y = a;
+            break;
+          case Side::x_max:
+            x = body.box[2] + (l + 0.5) * dx, y = a;
+            break;
+          case Side::y_min:
+            x = a, y = body.box[1] - (l + 0.5) * dx;
+            break;
+          case Side::y_max:
+            x = a, y = body.box[3] + (l + 0.5) * dx;
+            break;
+        }
+        const std::size_t i = P.add({x, y}, vol, Kind::dummy, -1, body.material);
+        P.T[i] = kZeroCelsius + bc.T_C;
+        P.fixed_T[i] = 1;
+        body_of.push_back(bc.body);
+        ++B.n_dummy;
+      }
+  }
+  // mirror planes, one after another, each reflecting every particle of its body within reach
+  // (real, dummy and earlier mirrors, which fills the corners)
+  for (const BoundarySpec& bc : s.boundaries) {
+    if (bc.type == BoundarySpec::Type::temperature) continue;
+    const BodySpec& body = s.bodies[bc.body];
+    const int axis = (bc.side == Side::x_min || bc.side == Side::x_max) ? 0 : 1;
+    const double plane = body.box[int(bc.side)];  // box order matches Side
+    const double sign = (bc.side == Side::x_min || bc.side == Side::y_min) ? 1.0 : -1.0;
+    const std::size_t n0 = P.size();
+    for (std::size_t i = 0; i < n0; ++i) {
+      if (body_of[i] != bc.body) continue;
+      const double d = sign * (P.x[axis][i] - plane);
+      if (!(d > 0.0 && d < reach)) continue;
+      std::array<double, 2> p = P.pos(i);
+      p[axis] = plane - sign * d;
+      const bool dummy = P.kind[i] == Kind::dummy;
+      const int src = dummy ? -1 : (P.kind[i] == Kind::real ? int(i) : P.source[i]);
+      const std::size_t m =
+          P.add(p, P.V[i], dummy ? Kind::dummy : Kind::mirror, src, P.material[i]);
+      P.T[m] = P.T[i];
+      P.fixed_T[m] = P.fixed_T[i];
+      body_of.push_back(bc.body);
+      ++(dummy ? B.n_dummy : B.n_mirror);
+    }
+    if (bc.type == BoundarySpec::Type::flux || bc.type == BoundarySpec::Type::robin) {
+      for (std::size_t i = 0; i < P.n_real; ++i) {
+        if (body_of[i] != bc.body) continue;
+        const double d = sign * (P.x[axis][i] - plane);
+        if (!(d > 0.0 && d < dx)) continue;
+        HeatSource hs;
+        hs.i = std::int32_t(i);
+        hs.area_over_volume = 1.0 / dx;  // face length dx over volume dx^2
+        hs.robin = bc.type == BoundarySpec::Type::robin;
+        hs.q = bc.q;
+        hs.h_c = bc.h_c;
+        hs.T_env = kZeroCelsius + bc.T_env_C;
+        B.sources.push_back(hs);
+      }
+    }
+  }
+  return B;
+}
+
+}  // namespace casmf::sph

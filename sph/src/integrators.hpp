@@ -1,0 +1,19 @@
+// The time loops (internal to casmf_sph): they advance the model through the event times,
+// calling on_event at each one.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "casmf/sph/simulation.hpp"
+
+namespace casmf::sph {
+
+using EventFn = std::function<void(std::size_t, double)>;
+using ProgressFn = std::function<void(double, long)>;
+
+void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_event,
+                  const ProgressFn& progress, RunResult& res);
+void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,
+               const ProgressFn& progress, RunResult& res);
+
+}  // namespace casmf::sph

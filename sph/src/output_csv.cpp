@@ -1,0 +1,97 @@
+#include <cmath>
+#include <filesystem>
+
+#include "casmf/io/output.hpp"
+#include "casmf/relations/suction.hpp"
+#include "outputs.hpp"
+
+namespace casmf::sph {
+
+OutputWriter::OutputWriter(Model& m, std::string dir) : m_(m), dir_(std::move(dir)) {
+  fields_ = {"T_C"};
+  bool curve = false;
+  for (const HeatMaterial& h : m.scene.materials) curve = curve || (h.mixture && h.has_curve);
+  if (curve) {
+    fields_.push_back("Sr");
+    fields_.push_back("Si");
+  }
+  profiles_.precision(10);
+  probes_.precision(10);
+  profiles_ << "profile,time,x,y";
+  for (const auto& f : fields_) profiles_ << "," << f;
+  profiles_ << "\n";
+  probes_ << "time";
+  for (const ProbeSpec& p : m.scene.probes)
+    for (const auto& f : fields_) probes_ << "," << p.name << "." << f;
+  probes_ << "\n";
+  // particle-following probes take the nearest real particle at the start
+  const auto& P = m.P();
+  for (const ProbeSpec& p : m.scene.probes) {
+    std::int32_t best = -1;
+    double bd = INFINITY;
+    if (p.follow_particle)
+      for (std::size_t i = 0; i < P.n_real; ++i) {
+        const double d = std::hypot(P.x[0][i] - p.at[0], P.x[1][i] - p.at[1]);
+        if (d < bd) bd = d, best = std::int32_t(i);
+      }
+    probe_particle_.push_back(best);
+  }
+  if (!dir_.empty()) {
+    make_output_dir(dir_);
+    if (m.scene.vtu_interval_s >= 0.0)
+      make_output_dir((std::filesystem::path(dir_) / "particles").string());
+  }
+}
+
+std::vector<std::vector<double>> OutputWriter::field_values() const {
+  const auto& P = m_.P();
+  std::vector<std::vector<double>> v(fields_.size(), std::vector<double>(P.size()));
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    v[0][i] = P.T[i] - kZeroCelsius;
+    if (fields_.size() > 1) {
+      v[1][i] = m_.heat->Sr[i];
+      v[2][i] = 1.0 - m_.heat->Sr[i];
+    }
+  }
+  return v;
+}
+
+void OutputWriter::rewrite(const std::string& name, const std::string& content) const {
+  if (dir_.empty()) return;
+  write_file_atomic((std::filesystem::path(dir_) / name).string(), content);
+}
+
+void OutputWriter::profiles(double t) {
+  if (m_.scene.profiles.empty()) return;
+  const auto v = field_values();
+  for (const ProfileSpec& p : m_.scene.profiles)
+    for (int k = 0; k < p.points; ++k) {
+      const double f = double(k) / (p.points - 1);
+      const double x = p.from[0] + f * (p.to[0] - p.from[0]);
+      const double y = p.from[1] + f * (p.to[1] - p.from[1]);
+      profiles_ << p.name << "," << t << "," << x << "," << y;
+      for (const auto& fv : v) profiles_ << "," << interpolate(m_, fv, x, y);
+      profiles_ << "\n";
+    }
+  rewrite("profiles.csv", profiles_.str());
+}
+
+void OutputWriter::probes(double t) {
+  if (m_.scene.probes.empty()) return;
+  const auto v = field_values();
+  const auto& P = m_.P();
+  probes_ << t;
+  for (std::size_t k = 0; k < m_.scene.probes.size(); ++k) {
+    const ProbeSpec& p = m_.scene.probes[k];
+    for (const auto& fv : v) {
+      const double val =
+          p.follow_particle ? fv[probe_particle_[k]] : interpolate(m_, fv, p.at[0], p.at[1]);
+      probes_ << "," << val;
+    }
+  }
+  (void)P;
+  probes_ << "\n";
+  rewrite("probes.csv", probes_.str());
+}
+
+}  // namespace casmf::sph

@@ -1,0 +1,54 @@
+// ParaView output: one VTK XML unstructured grid of vertex cells per output time, indexed by a
+// .pvd collection.
+#include <cstdio>
+#include <filesystem>
+
+#include "casmf/io/output.hpp"
+#include "outputs.hpp"
+
+namespace casmf::sph {
+
+void OutputWriter::vtu(double t) {
+  if (dir_.empty() || m_.scene.vtu_interval_s < 0.0) return;
+  const auto& P = m_.P();
+  const auto v = field_values();
+  const std::size_t N = P.size();
+  std::ostringstream o;
+  o.precision(10);
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+       "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
+    << N << "\" NumberOfCells=\"" << N << "\">\n<PointData>\n";
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    o << "<DataArray type=\"Float64\" Name=\"" << fields_[f] << "\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < N; ++i) o << v[f][i] << "\n";
+    o << "</DataArray>\n";
+  }
+  o << "<DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << int(P.kind[i]) << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"material\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << P.material[i] << "\n";
+  o << "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" "
+       "NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << P.x[0][i] << " " << P.x[1][i] << " 0\n";
+  o << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+       "format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << i << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << i + 1 << "\n";
+  o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << "1\n";
+  o << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  char name[64];
+  std::snprintf(name, sizeof name, "particles/step_%05zu.vtu", vtus_.size());
+  rewrite(name, o.str());
+  vtus_.emplace_back(t, name);
+  std::ostringstream pvd;
+  pvd.precision(12);
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [time, file] : vtus_)
+    pvd << "<DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << file << "\"/>\n";
+  pvd << "</Collection>\n</VTKFile>\n";
+  rewrite("particles.pvd", pvd.str());
+}
+
+}  // namespace casmf::sph

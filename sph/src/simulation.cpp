@@ -1,0 +1,337 @@
+#include "casmf/sph/simulation.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "casmf/io/output.hpp"
+#include "casmf/relations/suction.hpp"
+#include "integrators.hpp"
+#include "outputs.hpp"
+
+namespace casmf::sph {
+
+std::unique_ptr<Model> build_model(const Scene& s) {
+  auto m = std::make_unique<Model>();
+  m->scene = s;
+  m->h = s.h_ratio * s.dx;
+  m->kernel = CubicSpline<2>(m->h);
+  m->built = build_particles(m->scene);
+  Particles<2>& P = m->P();
+  m->nbr = build_neighbours(P, P.n_real, m->kernel.support());
+  GeometryOptions go;
+  go.corrected = s.corrected;
+  go.max_condition = s.max_condition;
+  m->geom = build_geometry(P, m->nbr, m->kernel, go);
+  if (s.free_surface) {
+    // T-b: prescribed temperature on detected surface particles
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (m->geom.shepard[i] < s.free_surface_threshold) {
+        P.fixed_T[i] = 1;
+        P.T[i] = kZeroCelsius + s.free_surface_T_C;
+        ++m->n_free_surface;
+      }
+  }
+  HeatOptions<2> ho;
+  ho.first_order_correction = s.first_order_correction;
+  ho.advection = s.advection;
+  ho.q = s.q;
+  ho.seepage_velocity = s.seepage_velocity;
+  ho.stabilise = s.stabilise;
+  ho.delta0 = s.delta0;
+  ho.h = m->h;
+  ho.dx = s.dx;
+  m->heat =
+      std::make_unique<HeatKernel<2>>(P, m->nbr, m->geom, m->scene.materials, ho, m->built.sources);
+  m->heat->properties();
+  return m;
+}
+
+StepLimits step_limits(const Model& m) {
+  StepLimits L;
+  const auto& P = m.P();
+  const double h2 = m.h * m.h;
+  double band = INFINITY;
+  for (const HeatMaterial& hm : m.scene.materials) band = std::min(band, hm.band_K());
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    if (P.fixed_T[i]) continue;
+    const double C = m.heat->C_eff[i];
+    L.heat = std::min(L.heat, h2 * C / P.lambda[i]);
+    if (m.scene.advection) {
+      const auto w = m.heat->w(i);
+      const double wn = std::hypot(w[0], w[1]);
+      if (wn > 0) L.advection = std::min(L.advection, m.h * C / wn);
+    }
+  }
+  L.heat *= m.scene.cfl;
+  L.advection *= m.scene.cfl;
+  L.dt = std::min(L.heat, L.advection);
+  L.binding = L.advection < L.heat ? "advection" : "heat";
+  L.max_dT_K = m.scene.max_dT_K > 0.0 ? m.scene.max_dT_K : 0.25 * band;
+  return L;
+}
+
+double interpolate(const Model& m, const std::vector<double>& f, double x, double y) {
+  const auto& P = m.P();
+  const double tol2 = 1e-12 * m.scene.dx * m.scene.dx, r2max = 4.0 * m.h * m.h;
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double dx = P.x[0][i] - x, dy = P.x[1][i] - y, d2 = dx * dx + dy * dy;
+    if (d2 < tol2 && P.kind[i] == Kind::real) return f[i];
+    if (d2 >= r2max) continue;
+    const double w = P.V[i] * m.kernel.W(std::sqrt(d2));
+    num += w * f[i];
+    den += w;
+  }
+  return den > 0 ? num / den : NAN;
+}
+
+double total_enthalpy(const Model& m) {
+  const auto& P = m.P();
+  double e = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    e += P.V[i] * m.scene.materials[P.material[i]].enthalpy(P.T[i]);
+  return e;
+}
+
+// ---- references ----
+
+Reference::Reference(const Scene& s, double y) : s_(s) {
+  if (!s.reference) return;
+  const double L = s.reference->length_m;
+  std::set<double> cuts{0.0, L};
+  for (const InitialRegion& r : s.regions)
+    for (double c : {r.box[0], r.box[2]})
+      if (c > 0 && c < L) cuts.insert(c);
+  for (auto it = cuts.begin(); std::next(it) != cuts.end(); ++it) {
+    const double a = *it, b = *std::next(it);
+    init_.push_back({a, b, initial_T_C(s, 0.5 * (a + b), y)});
+  }
+  if (s.reference->type == "neumann") {
+    const HeatMaterial& M = s.materials[0];
+    const FreezingCurve& c = M.curve;
+    const double Tfrozen = c.type == SfccType::linear ? c.Tm - 1.0 : c.cc.Tf - 20.0;
+    const double Sr_f = c.from_temperature(Tfrozen).Sr;
+    neumann_.Ts = s.reference->T_boundary_C;
+    neumann_.T0 = s.T0_C;
+    neumann_.Tf = front_temperature_C();
+    neumann_.lambda_f = M.props.conductivity(M.porosity, Sr_f);
+    neumann_.C_f = M.props.heat_capacity(M.porosity, Sr_f);
+    neumann_.lambda_u = M.props.conductivity(M.porosity, 1.0);
+    neumann_.C_u = M.props.heat_capacity(M.porosity, 1.0);
+    // latent heat per volume: Lf times the integral of eps dSr from Sr_f to 1 (closed form)
+    const double rl = M.props.rho_l, ri = M.props.rho_i, n = M.porosity;
+    auto phi = [&](double Sr) {
+      return n * rl * ri / (rl - ri) * std::log(rl * Sr + ri * (1.0 - Sr));
+    };
+    neumann_.L_v = c.cc.Lf * (phi(1.0) - phi(Sr_f));
+    neumann_.solve();
+  }
+}
+
+double Reference::front_temperature_C() const {
+  const FreezingCurve& c = s_.materials[0].curve;
+  const double Tm = c.type == SfccType::linear ? c.Tm : c.cc.Tf;
+  return 0.5 * (c.cc.Tf + Tm) - kZeroCelsius;
+}
+
+double Reference::front(double t) const {
+  return neumann_.front(t);
+}
+
+double Reference::operator()(double x, double t) {
+  if (!s_.reference) return NAN;
+  const ReferenceSpec& r = *s_.reference;
+  const HeatMaterial& M = s_.materials[0];
+  if (r.type == "conduction_series")
+    return conduction_series(init_, r.length_m, M.law.a / M.rho_c, x, t);
+  if (r.type == "fv_1d") {
+    if (t != cached_t_) {
+      fv_ = fv_conduction(init_, r.length_m, M.rho_c, M.law, r.cells, t, t / 4000.0);
+      cached_t_ = t;
+    }
+    return fv_sample(fv_, r.length_m, x);
+  }
+  if (r.type == "advection_vga") {
+    const double w = M.rho_c_adv * s_.q[0];
+    return s_.T0_C + advection_vga(x, t, M.rho_c, w, M.law.a, r.length_m, r.T_boundary_C - s_.T0_C);
+  }
+  if (r.type == "neumann") return neumann_.T(x, t);
+  return NAN;
+}
+
+// ---- the run ----
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Events {
+  std::vector<double> times;
+  std::vector<int> flags;  // 1 output (profiles+vtu), 2 probes, 4 vtu
+};
+
+Events make_events(const Scene& s) {
+  std::map<double, int> ev;
+  auto add = [&](double t, int f) {
+    // merge times closer than a relative 1e-12
+    for (auto& [k, v] : ev)
+      if (std::abs(k - t) <= 1e-12 * std::max(1.0, s.end_s)) {
+        v |= f;
+        return;
+      }
+    ev[t] |= f;
+  };
+  for (double t : s.output_times) add(t, 1);
+  if (!s.probes.empty()) {
+    const long n = std::lround(std::floor(s.end_s / s.probe_interval_s + 1e-9));
+    for (long k = 1; k <= n; ++k) add(k * s.probe_interval_s, 2);
+    add(s.end_s, 2);
+  }
+  if (s.vtu_interval_s > 0.0) {
+    const long n = std::lround(std::floor(s.end_s / s.vtu_interval_s + 1e-9));
+    for (long k = 1; k <= n; ++k) add(k * s.vtu_interval_s, 4);
+  }
+  Events e;
+  for (auto& [t, f] : ev) {
+    e.times.push_back(t);
+    e.flags.push_back(f);
+  }
+  return e;
+}
+
+}  // namespace
+
+RunResult run(Model& m, const RunOptions& o) {
+  const Scene& s = m.scene;
+  RunResult res;
+  OutputWriter out(m, o.out_dir);
+  Provenance prov("sph", o.argv);
+  prov.set_threads(omp_get_max_threads());
+  if (!o.out_dir.empty()) prov.add_input(s.file, o.out_dir);
+  const Events ev = make_events(s);
+  std::vector<std::unique_ptr<Reference>> refs;
+  for (const ProfileSpec& p : s.profiles) refs.push_back(std::make_unique<Reference>(s, p.from[1]));
+
+  m.heat->properties();
+  res.energy_initial = total_enthalpy(m);
+  out.profiles(0.0);
+  out.probes(0.0);
+  out.vtu(0.0);
+
+  const auto t0 = Clock::now();
+  auto last_progress = t0;
+  auto on_event = [&](std::size_t k, double t) {
+    const int f = ev.flags[k];
+    if (f & 1) {
+      out.profiles(t);
+      for (std::size_t p = 0; p < s.profiles.size(); ++p) {
+        if (!s.reference) break;
+        const ProfileSpec& ps = s.profiles[p];
+        const auto vals = out.field_values();
+        ProfileError e;
+        e.profile = ps.name;
+        e.time = t;
+        double sq = 0.0;
+        double prev_x = NAN, prev_T = NAN;
+        const double Tfront = s.reference->type == "neumann" ? refs[p]->front_temperature_C() : 0;
+        for (int q = 0; q < ps.points; ++q) {
+          const double f_ = double(q) / (ps.points - 1);
+          const double x = ps.from[0] + f_ * (ps.to[0] - ps.from[0]);
+          const double y = ps.from[1] + f_ * (ps.to[1] - ps.from[1]);
+          const double T = interpolate(m, vals[0], x, y);
+          const double d = (T - (*refs[p])(x, t)) / s.reference->scale_K;
+          e.e_inf = std::max(e.e_inf, std::abs(d));
+          sq += d * d;
+          if (s.reference->type == "neumann" && std::isnan(e.front) && q > 0 &&
+              (prev_T - Tfront) * (T - Tfront) <= 0 && prev_T != T)
+            e.front = prev_x + (Tfront - prev_T) / (T - prev_T) * (x - prev_x);
+          prev_x = x;
+          prev_T = T;
+        }
+        e.e_2 = std::sqrt(sq / ps.points);
+        if (s.reference->type == "neumann") e.front_ref = refs[p]->front(t);
+        res.max_e_inf = std::max(res.max_e_inf, e.e_inf);
+        res.max_e_2 = std::max(res.max_e_2, e.e_2);
+        res.errors.push_back(e);
+      }
+    }
+    if (f & 2) out.probes(t);
+    if (f & 5) out.vtu(t);
+  };
+  auto progress = [&](double t, long steps) {
+    if (!o.progress) return;
+    const auto now = Clock::now();
+    const double el = std::chrono::duration<double>(now - t0).count();
+    if (el < 3.0 || std::chrono::duration<double>(now - last_progress).count() < 2.0) return;
+    last_progress = now;
+    const double eta = t > 0 ? el * (s.end_s - t) / t : 0.0;
+    std::fprintf(stderr,
+                 "\rsph %s: t = %.4g / %.4g s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
+                 s.name.c_str(), t, s.end_s, steps, double(steps) * m.P().n_real / el, eta);
+  };
+
+  if (s.integrator == "cvode") {
+    run_cvode(m, ev.times, on_event, progress, res);
+  } else {
+    run_explicit(m, ev.times, on_event, progress, res);
+  }
+  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (o.progress && res.wall_s > 3.0) std::fprintf(stderr, "\n");
+  res.energy_final = total_enthalpy(m);
+
+  nlohmann::json j;
+  j["scene"] = s.name;
+  j["particles"] = {{"real", m.P().n_real},
+                    {"mirror", m.built.n_mirror},
+                    {"dummy", m.built.n_dummy},
+                    {"free_surface_fixed", m.n_free_surface},
+                    {"L_fallback", m.geom.n_fallback},
+                    {"bytes_per_particle", m.P().bytes_per_particle()}};
+  j["neighbours_per_particle"] = {{"mean", m.nbr.mean()}, {"max", m.nbr.max()}};
+  j["dx_m"] = s.dx;
+  j["h_m"] = m.h;
+  j["integrator"] = s.integrator;
+  if (s.integrator == "cvode")
+    j["cvode"] = {{"rtol", s.rtol}, {"atol_K", s.atol_K}, {"rhs_evaluations", res.rhs_evals}};
+  j["steps"] = res.steps;
+  j["simulated_time_s"] = res.sim_time;
+  j["wall_time_s"] = res.wall_s;
+  j["time_per_step_s"] = res.steps ? res.wall_s / res.steps : 0.0;
+  j["particle_steps_per_second"] =
+      res.wall_s > 0 ? double(res.steps) * m.P().n_real / res.wall_s : 0.0;
+  j["energy"] = {{"initial_J_per_m", res.energy_initial},
+                 {"final_J_per_m", res.energy_final},
+                 {"relative_change", (res.energy_final - res.energy_initial) /
+                                         std::max(1e-300, std::abs(res.energy_initial))}};
+  if (s.reference) {
+    nlohmann::json e = nlohmann::json::array();
+    for (const ProfileError& pe : res.errors) {
+      nlohmann::json x = {
+          {"profile", pe.profile}, {"time_s", pe.time}, {"e_inf", pe.e_inf}, {"e_2", pe.e_2}};
+      if (!std::isnan(pe.front_ref)) {
+        x["front_m"] = std::isnan(pe.front) ? nlohmann::json() : nlohmann::json(pe.front);
+        x["front_ref_m"] = pe.front_ref;
+      }
+      e.push_back(x);
+    }
+    j["reference"] = {{"type", s.reference->type},
+                      {"scale_K", s.reference->scale_K},
+                      {"errors", e},
+                      {"max_e_inf", res.max_e_inf},
+                      {"max_e_2", res.max_e_2}};
+  }
+  j["provenance"] = prov.finish();
+  res.summary = j;
+  if (!o.out_dir.empty())
+    write_file_atomic((std::filesystem::path(o.out_dir) / "summary.json").string(),
+                      j.dump(2) + "\n");
+  return res;
+}
+
+}  // namespace casmf::sph
