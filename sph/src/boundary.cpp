@@ -1,6 +1,10 @@
 #include "casmf/sph/boundary.hpp"
 
 #include <cmath>
+#include <set>
+#include <utility>
+
+#include "casmf/io/input_error.hpp"
 
 #include "casmf/relations/suction.hpp"
 
@@ -16,6 +20,17 @@ bool inside_polygon(const std::vector<std::array<double, 2>>& v, double x, doubl
       in = !in;
   }
   return in;
+}
+
+// The coordinate of a side of the body's box (box order: x_min, y_min, x_max, y_max).
+double plane_of(const BodySpec& b, Side s) {
+  switch (s) {
+    case Side::x_min: return b.box[0];
+    case Side::x_max: return b.box[2];
+    case Side::y_min: return b.box[1];
+    case Side::y_max: return b.box[3];
+  }
+  return 0.0;
 }
 
 }  // namespace
@@ -37,6 +52,11 @@ BuiltParticles build_particles(const Scene& s) {
     const BodySpec& body = s.bodies[b];
     const long nx = std::lround((body.box[2] - body.box[0]) / dx);
     const long ny = std::lround((body.box[3] - body.box[1]) / dx);
+    if (!body.polygon && (std::abs(nx * dx - (body.box[2] - body.box[0])) > 1e-6 * dx ||
+                          std::abs(ny * dx - (body.box[3] - body.box[1])) > 1e-6 * dx))
+      throw InputError(s.file, "bodies[" + std::to_string(b) + "].rectangle_m",
+                       "expected sides that are whole multiples of dx = " + std::to_string(dx) +
+                           " m");
     for (long iy = 0; iy < std::max(1L, ny); ++iy)
       for (long ix = 0; ix < std::max(1L, nx); ++ix) {
         const double x = body.box[0] + (ix + 0.5) * dx, y = body.box[1] + (iy + 0.5) * dx;
@@ -84,30 +104,48 @@ BuiltParticles build_particles(const Scene& s) {
         ++B.n_dummy;
       }
   }
-  // mirror planes, one after another, each reflecting every particle of its body within reach
-  // (real, dummy and earlier mirrors, which fills the corners)
+  // Mirror planes: every particle of the body within reach of a plane (real, dummy, earlier
+  // mirrors) is reflected; rounds repeat until nothing new appears, which fills corners and
+  // strips narrower than the kernel support. Positions are deduplicated on a quarter lattice.
+  std::set<std::pair<long long, long long>> taken;
+  auto key = [&](double x, double y) {
+    return std::make_pair(std::llround(4.0 * x / dx), std::llround(4.0 * y / dx));
+  };
+  for (std::size_t i = 0; i < P.size(); ++i) taken.insert(key(P.x[0][i], P.x[1][i]));
+  for (int round = 0; round < 8; ++round) {
+    bool added = false;
+    for (const BoundarySpec& bc : s.boundaries) {
+      if (bc.type == BoundarySpec::Type::temperature) continue;
+      const BodySpec& body = s.bodies[bc.body];
+      const int axis = (bc.side == Side::x_min || bc.side == Side::x_max) ? 0 : 1;
+      const double plane = plane_of(body, bc.side);
+      const double sign = (bc.side == Side::x_min || bc.side == Side::y_min) ? 1.0 : -1.0;
+      const std::size_t n0 = P.size();
+      for (std::size_t i = 0; i < n0; ++i) {
+        if (body_of[i] != bc.body) continue;
+        const double d = sign * (P.x[axis][i] - plane);
+        if (!(d > 0.0 && d < reach)) continue;
+        std::array<double, 2> p = P.pos(i);
+        p[axis] = plane - sign * d;
+        if (!taken.insert(key(p[0], p[1])).second) continue;
+        const bool dummy = P.kind[i] == Kind::dummy;
+        const int src = dummy ? -1 : (P.kind[i] == Kind::real ? int(i) : P.source[i]);
+        const std::size_t m =
+            P.add(p, P.V[i], dummy ? Kind::dummy : Kind::mirror, src, P.material[i]);
+        P.T[m] = P.T[i];
+        P.fixed_T[m] = P.fixed_T[i];
+        body_of.push_back(bc.body);
+        ++(dummy ? B.n_dummy : B.n_mirror);
+        added = true;
+      }
+    }
+    if (!added) break;
+  }
   for (const BoundarySpec& bc : s.boundaries) {
-    if (bc.type == BoundarySpec::Type::temperature) continue;
     const BodySpec& body = s.bodies[bc.body];
     const int axis = (bc.side == Side::x_min || bc.side == Side::x_max) ? 0 : 1;
-    const double plane = body.box[int(bc.side)];  // box order matches Side
+    const double plane = plane_of(body, bc.side);
     const double sign = (bc.side == Side::x_min || bc.side == Side::y_min) ? 1.0 : -1.0;
-    const std::size_t n0 = P.size();
-    for (std::size_t i = 0; i < n0; ++i) {
-      if (body_of[i] != bc.body) continue;
-      const double d = sign * (P.x[axis][i] - plane);
-      if (!(d > 0.0 && d < reach)) continue;
-      std::array<double, 2> p = P.pos(i);
-      p[axis] = plane - sign * d;
-      const bool dummy = P.kind[i] == Kind::dummy;
-      const int src = dummy ? -1 : (P.kind[i] == Kind::real ? int(i) : P.source[i]);
-      const std::size_t m =
-          P.add(p, P.V[i], dummy ? Kind::dummy : Kind::mirror, src, P.material[i]);
-      P.T[m] = P.T[i];
-      P.fixed_T[m] = P.fixed_T[i];
-      body_of.push_back(bc.body);
-      ++(dummy ? B.n_dummy : B.n_mirror);
-    }
     if (bc.type == BoundarySpec::Type::flux || bc.type == BoundarySpec::Type::robin) {
       for (std::size_t i = 0; i < P.n_real; ++i) {
         if (body_of[i] != bc.body) continue;

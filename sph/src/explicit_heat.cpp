@@ -37,14 +37,14 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
       land = true;
     }
     if (enthalpy) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(n) > parallel_threshold)
       for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
         if (P.fixed_T[i]) continue;
         e[i] += dt * r[i];
         P.T[i] = mats[P.material[i]].temperature_from_enthalpy(e[i], P.T[i]);
       }
     } else {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(n) > parallel_threshold)
       for (std::int64_t i = 0; i < std::int64_t(n); ++i)
         if (!P.fixed_T[i]) P.T[i] += dt * r[i] / H.C_app[i];
     }

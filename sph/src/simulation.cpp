@@ -224,41 +224,29 @@ RunResult run(Model& m, const RunOptions& o) {
   out.probes(0.0);
   out.vtu(0.0);
 
+  struct Kept {
+    std::size_t profile;
+    double t;
+    std::vector<double> T;
+  };
+  std::vector<Kept> kept;
   const auto t0 = Clock::now();
   auto last_progress = t0;
   auto on_event = [&](std::size_t k, double t) {
     const int f = ev.flags[k];
     if (f & 1) {
       out.profiles(t);
-      for (std::size_t p = 0; p < s.profiles.size(); ++p) {
-        if (!s.reference) break;
+      // profile temperatures are kept; errors are computed after the timed loop
+      const auto vals = out.field_values();
+      for (std::size_t p = 0; p < s.profiles.size() && s.reference; ++p) {
         const ProfileSpec& ps = s.profiles[p];
-        const auto vals = out.field_values();
-        ProfileError e;
-        e.profile = ps.name;
-        e.time = t;
-        double sq = 0.0;
-        double prev_x = NAN, prev_T = NAN;
-        const double Tfront = s.reference->type == "neumann" ? refs[p]->front_temperature_C() : 0;
+        std::vector<double> T(ps.points);
         for (int q = 0; q < ps.points; ++q) {
           const double f_ = double(q) / (ps.points - 1);
-          const double x = ps.from[0] + f_ * (ps.to[0] - ps.from[0]);
-          const double y = ps.from[1] + f_ * (ps.to[1] - ps.from[1]);
-          const double T = interpolate(m, vals[0], x, y);
-          const double d = (T - (*refs[p])(x, t)) / s.reference->scale_K;
-          e.e_inf = std::max(e.e_inf, std::abs(d));
-          sq += d * d;
-          if (s.reference->type == "neumann" && std::isnan(e.front) && q > 0 &&
-              (prev_T - Tfront) * (T - Tfront) <= 0 && prev_T != T)
-            e.front = prev_x + (Tfront - prev_T) / (T - prev_T) * (x - prev_x);
-          prev_x = x;
-          prev_T = T;
+          T[q] = interpolate(m, vals[0], ps.from[0] + f_ * (ps.to[0] - ps.from[0]),
+                             ps.from[1] + f_ * (ps.to[1] - ps.from[1]));
         }
-        e.e_2 = std::sqrt(sq / ps.points);
-        if (s.reference->type == "neumann") e.front_ref = refs[p]->front(t);
-        res.max_e_inf = std::max(res.max_e_inf, e.e_inf);
-        res.max_e_2 = std::max(res.max_e_2, e.e_2);
-        res.errors.push_back(e);
+        kept.push_back({p, t, std::move(T)});
       }
     }
     if (f & 2) out.probes(t);
@@ -284,6 +272,32 @@ RunResult run(Model& m, const RunOptions& o) {
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (o.progress && res.wall_s > 3.0) std::fprintf(stderr, "\n");
   res.energy_final = total_enthalpy(m);
+  for (const Kept& k : kept) {
+    const ProfileSpec& ps = s.profiles[k.profile];
+    ProfileError e;
+    e.profile = ps.name;
+    e.time = k.t;
+    double sq = 0.0;
+    const bool neumann = s.reference->type == "neumann";
+    const double Tfront = neumann ? refs[k.profile]->front_temperature_C() : 0.0;
+    for (int q = 0; q < ps.points; ++q) {
+      const double f_ = double(q) / (ps.points - 1);
+      const double x = ps.from[0] + f_ * (ps.to[0] - ps.from[0]);
+      const double d = (k.T[q] - (*refs[k.profile])(x, k.t)) / s.reference->scale_K;
+      e.e_inf = std::max(e.e_inf, std::abs(d));
+      sq += d * d;
+      if (neumann && std::isnan(e.front) && q > 0 && (k.T[q - 1] - Tfront) * (k.T[q] - Tfront) <= 0 &&
+          k.T[q - 1] != k.T[q]) {
+        const double xp = x - (ps.to[0] - ps.from[0]) / (ps.points - 1);
+        e.front = xp + (Tfront - k.T[q - 1]) / (k.T[q] - k.T[q - 1]) * (x - xp);
+      }
+    }
+    e.e_2 = std::sqrt(sq / ps.points);
+    if (neumann) e.front_ref = refs[k.profile]->front(k.t);
+    res.max_e_inf = std::max(res.max_e_inf, e.e_inf);
+    res.max_e_2 = std::max(res.max_e_2, e.e_2);
+    res.errors.push_back(e);
+  }
 
   nlohmann::json j;
   j["scene"] = s.name;

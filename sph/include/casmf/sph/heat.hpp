@@ -52,7 +52,7 @@ class HeatKernel {
   void properties() {
     const std::size_t N = P_.size();
     auto& T = P_.T;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
     for (std::int64_t i = 0; i < std::int64_t(N); ++i) {
       if (P_.kind[i] == Kind::mirror) T[i] = T[P_.source[i]];
       const HeatState s = mats_[P_.material[i]].eval(T[i]);
@@ -81,13 +81,13 @@ class HeatKernel {
     const double* k = P_.lambda.data();
     const bool need_grad_j = o_.stabilise;
     if (need_grad_j) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(rows) > parallel_threshold)
       for (std::int64_t i = 0; i < std::int64_t(rows); ++i) {
         const auto g = gradient<D>(L_, G_, P_.T, std::size_t(i));
         for (int m = 0; m < D; ++m) grad[D * i + m] = g[m];
       }
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(rows) > parallel_threshold)
     for (std::int64_t i = 0; i < std::int64_t(rows); ++i) {
       if (P_.fixed_T[i]) {
         r[i] = 0.0;

@@ -102,7 +102,7 @@ NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double
     }
   };
   std::vector<std::int64_t> count(n_rows, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(n_rows) > parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(n_rows); ++i) {
     std::int64_t n = 0;
     visit(std::size_t(i), [&](std::int32_t) { ++n; });
@@ -110,7 +110,7 @@ NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double
   }
   for (std::size_t i = 0; i < n_rows; ++i) L.offset[i + 1] = L.offset[i] + count[i];
   L.index.resize(L.offset[n_rows]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(n_rows) > parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(n_rows); ++i) {
     std::int64_t k = L.offset[i];
     visit(std::size_t(i), [&](std::int32_t j) { L.index[k++] = j; });

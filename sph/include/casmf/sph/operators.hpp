@@ -41,7 +41,7 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
   G.S.assign(D * rows, 0.0);
   G.shepard.assign(rows, 0.0);
   G.fallback.assign(rows, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (std::int64_t(rows) > parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(rows); ++i) {
     Mat M = Mat::Zero();
     double sh = P.V[i] * K.W(0.0);

@@ -10,6 +10,10 @@ namespace casmf::sph {
 
 // real: carries the equations; mirror: a virtual copy of a real particle reflected across a
 // zero-flux plane; dummy: a fixed boundary-layer particle with prescribed values.
+// Loops over fewer items than this run on one thread: on a loaded machine, a barrier per
+// step costs more than the work.
+inline std::int64_t parallel_threshold = 8192;  // tests set 0 to force threads
+
 enum class Kind : std::uint8_t { real = 0, mirror = 1, dummy = 2 };
 
 template <int D>
