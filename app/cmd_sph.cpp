@@ -84,8 +84,8 @@ int run_sph(const std::vector<std::string>& argv) {
   std::printf("%s: %ld steps, %.3g s wall, %.3g particle-steps/s\n", s.name.c_str(), r.steps,
               r.wall_s, r.wall_s > 0 ? r.steps * double(m->P().n_real) / r.wall_s : 0.0);
   for (const auto& e : r.errors)
-    std::printf("  %s t = %g s: e_inf = %.3e, e_2 = %.3e%s\n", e.profile.c_str(), e.time, e.e_inf,
-                e.e_2,
+    std::printf("  %s t = %g s: e_inf = %.3e, e_2 = %.3e, overshoot %.3e, undershoot %.3e%s\n",
+                e.profile.c_str(), e.time, e.e_inf, e.e_2, e.overshoot, e.undershoot,
                 std::isnan(e.front_ref) ? ""
                                         : (", front " + std::to_string(e.front) + " m (ref " +
                                            std::to_string(e.front_ref) + " m)")

@@ -73,7 +73,7 @@ BuiltParticles build_particles(const Scene& s) {
   const int layers = int(std::ceil(reach / dx - 1e-9));
   // dummy layers on prescribed-temperature faces, along the face and past its corners
   for (const BoundarySpec& bc : s.boundaries) {
-    if (bc.type != BoundarySpec::Type::temperature) continue;
+    if (bc.type != BoundarySpec::Type::temperature || !bc.dummy_layers) continue;
     const BodySpec& body = s.bodies[bc.body];
     const bool along_y = bc.side == Side::x_min || bc.side == Side::x_max;
     const double a0 = along_y ? body.box[1] : body.box[0];
@@ -115,7 +115,9 @@ BuiltParticles build_particles(const Scene& s) {
   for (int round = 0; round < 8; ++round) {
     bool added = false;
     for (const BoundarySpec& bc : s.boundaries) {
-      if (bc.type == BoundarySpec::Type::temperature) continue;
+      if (bc.type == BoundarySpec::Type::temperature && bc.dummy_layers) continue;
+      const bool anti = bc.type == BoundarySpec::Type::temperature;
+      const double Tb = kZeroCelsius + bc.T_C;
       const BodySpec& body = s.bodies[bc.body];
       const int axis = (bc.side == Side::x_min || bc.side == Side::x_max) ? 0 : 1;
       const double plane = plane_of(body, bc.side);
@@ -132,8 +134,16 @@ BuiltParticles build_particles(const Scene& s) {
         const int src = dummy ? -1 : (P.kind[i] == Kind::real ? int(i) : P.source[i]);
         const std::size_t m =
             P.add(p, P.V[i], dummy ? Kind::dummy : Kind::mirror, src, P.material[i]);
-        P.T[m] = P.T[i];
         P.fixed_T[m] = P.fixed_T[i];
+        if (dummy) {
+          P.T[m] = P.T[i];
+        } else {
+          const int sg = P.kind[i] == Kind::real ? 1 : P.mirror_sign[i];
+          const double off = P.kind[i] == Kind::real ? 0.0 : P.mirror_offset[i];
+          P.mirror_sign[m] = std::int8_t(anti ? -sg : sg);
+          P.mirror_offset[m] = anti ? 2.0 * Tb - off : off;
+          P.T[m] = P.mirror_sign[m] * P.T[src] + P.mirror_offset[m];
+        }
         body_of.push_back(bc.body);
         ++(dummy ? B.n_dummy : B.n_mirror);
         added = true;

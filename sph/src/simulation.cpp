@@ -277,13 +277,18 @@ RunResult run(Model& m, const RunOptions& o) {
     ProfileError e;
     e.profile = ps.name;
     e.time = k.t;
-    double sq = 0.0;
+    double sq = 0.0, ref_hi = -INFINITY, ref_lo = INFINITY, hi = -INFINITY, lo = INFINITY;
     const bool neumann = s.reference->type == "neumann";
     const double Tfront = neumann ? refs[k.profile]->front_temperature_C() : 0.0;
     for (int q = 0; q < ps.points; ++q) {
       const double f_ = double(q) / (ps.points - 1);
       const double x = ps.from[0] + f_ * (ps.to[0] - ps.from[0]);
-      const double d = (k.T[q] - (*refs[k.profile])(x, k.t)) / s.reference->scale_K;
+      const double ref = (*refs[k.profile])(x, k.t);
+      const double d = (k.T[q] - ref) / s.reference->scale_K;
+      ref_hi = std::max(ref_hi, ref);
+      ref_lo = std::min(ref_lo, ref);
+      hi = std::max(hi, k.T[q]);
+      lo = std::min(lo, k.T[q]);
       e.e_inf = std::max(e.e_inf, std::abs(d));
       sq += d * d;
       if (neumann && std::isnan(e.front) && q > 0 && (k.T[q - 1] - Tfront) * (k.T[q] - Tfront) <= 0 &&
@@ -293,6 +298,8 @@ RunResult run(Model& m, const RunOptions& o) {
       }
     }
     e.e_2 = std::sqrt(sq / ps.points);
+    e.overshoot = std::max(0.0, hi - ref_hi) / s.reference->scale_K;
+    e.undershoot = std::max(0.0, ref_lo - lo) / s.reference->scale_K;
     if (neumann) e.front_ref = refs[k.profile]->front(k.t);
     res.max_e_inf = std::max(res.max_e_inf, e.e_inf);
     res.max_e_2 = std::max(res.max_e_2, e.e_2);
@@ -327,7 +334,8 @@ RunResult run(Model& m, const RunOptions& o) {
     nlohmann::json e = nlohmann::json::array();
     for (const ProfileError& pe : res.errors) {
       nlohmann::json x = {
-          {"profile", pe.profile}, {"time_s", pe.time}, {"e_inf", pe.e_inf}, {"e_2", pe.e_2}};
+          {"profile", pe.profile}, {"time_s", pe.time}, {"e_inf", pe.e_inf}, {"e_2", pe.e_2},
+                          {"overshoot", pe.overshoot}, {"undershoot", pe.undershoot}};
       if (!std::isnan(pe.front_ref)) {
         x["front_m"] = std::isnan(pe.front) ? nlohmann::json() : nlohmann::json(pe.front);
         x["front_ref_m"] = pe.front_ref;

@@ -54,7 +54,8 @@ class HeatKernel {
     auto& T = P_.T;
 #pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
     for (std::int64_t i = 0; i < std::int64_t(N); ++i) {
-      if (P_.kind[i] == Kind::mirror) T[i] = T[P_.source[i]];
+      if (P_.kind[i] == Kind::mirror)
+        T[i] = P_.mirror_sign[i] * T[P_.source[i]] + P_.mirror_offset[i];
       const HeatState s = mats_[P_.material[i]].eval(T[i]);
       P_.lambda[i] = s.lambda;
       C_eff[i] = s.C_eff;

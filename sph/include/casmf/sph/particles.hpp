@@ -28,6 +28,10 @@ struct Particles {
   std::vector<double> T;              // temperature, K
   std::vector<double> lambda;         // conductivity at T, W/m/K
   std::vector<std::uint8_t> fixed_T;  // 1: prescribed temperature (dummy or free surface)
+  // mirror value map T_j = sign_j T_source + offset_j: +1, 0 across zero-flux planes; across a
+  // prescribed-temperature plane T_b the image is antisymmetric, -1 and 2 T_b (second order)
+  std::vector<std::int8_t> mirror_sign;
+  std::vector<double> mirror_offset;
 
   std::size_t size() const { return V.size(); }
   std::size_t n_real = 0;  // real particles come first: indices [0, n_real)
@@ -42,6 +46,8 @@ struct Particles {
       T.push_back(0.0);
       lambda.push_back(0.0);
       fixed_T.push_back(0);
+      mirror_sign.push_back(1);
+      mirror_offset.push_back(0.0);
     }
     return V.size() - 1;
   }
@@ -55,12 +61,14 @@ struct Particles {
     T.assign(size(), 0.0);
     lambda.assign(size(), 0.0);
     fixed_T.assign(size(), 0);
+    mirror_sign.assign(size(), 1);
+    mirror_offset.assign(size(), 0.0);
   }
   bool thermal() const { return thermal_; }
   // Bytes held per particle by the arrays above (capacity ignored).
   double bytes_per_particle() const {
     double b = D * 8.0 + 8.0 + 1.0 + 4.0 + 4.0;
-    if (thermal_) b += 8.0 + 8.0 + 1.0;
+    if (thermal_) b += 8.0 + 8.0 + 1.0 + 1.0 + 8.0;
     return b;
   }
 

@@ -35,6 +35,7 @@ struct BoundarySpec {
   Side side = Side::x_min;
   Type type = Type::zero_flux;
   double T_C = 0.0;      // temperature
+  bool dummy_layers = false;  // temperature by fixed dummy layers instead of antisymmetric images
   double q = 0.0;        // flux into the body, W/m^2
   double h_c = 0.0;      // Robin coefficient, W/m^2/K
   double T_env_C = 0.0;  // Robin ambient temperature
@@ -94,6 +95,8 @@ struct Scene {
   double cfl = 0.1;
   double max_dT_K = 0.0;  // cap on |dT| per explicit step; <= 0: a quarter of the band width
   std::string integrator = "explicit";  // explicit | cvode
+  std::string scheme = "euler";         // explicit scheme: euler | ssprk3
+  double rk3_factor = 1.0;              // SSP-RK3 step as a multiple of the CFL step
   double rtol = 1e-6, atol_K = 1e-8;
   std::vector<double> output_times;
   double probe_interval_s = 0.0;
