@@ -37,7 +37,8 @@ void set_threads(const Args& a) {
 // Prints counts, every time-step limit, the binding one and the projected cost.
 int check_scene(sph::Model& m) {
   const auto& P = m.P();
-  const sph::StepLimits L = m.scene.integrator == "explicit" ? sph::step_limits(m) : sph::step_limits(m);
+  const sph::StepLimits L =
+      m.scene.integrator == "explicit" ? sph::step_limits(m) : sph::step_limits(m);
   std::vector<double> r;
   const int reps = 5;
   const auto t0 = Clock::now();
@@ -51,9 +52,10 @@ int check_scene(sph::Model& m) {
               P.n_real, m.built.n_mirror, m.built.n_dummy, m.n_free_surface);
   std::printf("neighbours per particle: mean %.2f, max %zu; L fallbacks: %zu\n", m.nbr.mean(),
               m.nbr.max(), m.geom.n_fallback);
-  std::printf("time-step limits (s): solid n/a (no mechanics), water n/a (no hydraulics), heat %.4g, "
-              "advection %s\n",
-              L.heat, std::isfinite(L.advection) ? std::to_string(L.advection).c_str() : "n/a");
+  std::printf(
+      "time-step limits (s): solid n/a (no mechanics), water n/a (no hydraulics), heat %.4g, "
+      "advection %s\n",
+      L.heat, std::isfinite(L.advection) ? std::to_string(L.advection).c_str() : "n/a");
   std::printf("cap on |dT| per step: %s\n",
               std::isfinite(L.max_dT_K) ? (std::to_string(L.max_dT_K) + " K").c_str() : "none");
   if (m.scene.integrator == "explicit") {
@@ -62,15 +64,18 @@ int check_scene(sph::Model& m) {
     std::printf("projected: %.0f steps, %.3g s wall time (%.3g s per step measured)\n", steps,
                 steps * per_step, per_step);
   } else {
-    std::printf("integrator: CVODE BDF + GMRES, rtol %g, atol %g K; explicit limit would be %.4g s\n",
-                m.scene.rtol, m.scene.atol_K, L.dt);
+    std::printf(
+        "integrator: CVODE BDF + GMRES, rtol %g, atol %g K; explicit limit would be %.4g s\n",
+        m.scene.rtol, m.scene.atol_K, L.dt);
   }
   return 0;
 }
 
 int run_sph(const std::vector<std::string>& argv) {
-  const Args a = parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads"}, {"check", "quiet"});
-  if (a.positional.size() != 1) throw UsageError("usage: casmf sph SCENE.json [--out DIR] [--check]");
+  const Args a =
+      parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads"}, {"check", "quiet"});
+  if (a.positional.size() != 1)
+    throw UsageError("usage: casmf sph SCENE.json [--out DIR] [--check]");
   set_threads(a);
   const std::string file = a.positional[0];
   const sph::Scene s = sph::load_scene(file, overrides(a));
@@ -94,8 +99,9 @@ int run_sph(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const CommandRegistrar sph_reg({"sph", "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
-                                       "[--integrator explicit|cvode] [--rtol R] [--threads N]",
+const CommandRegistrar sph_reg({"sph",
+                                "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
+                                "[--integrator explicit|cvode] [--rtol R] [--threads N]",
                                 "run an SPH scene (thermal physics)", run_sph});
 
 }  // namespace

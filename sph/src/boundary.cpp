@@ -25,10 +25,14 @@ bool inside_polygon(const std::vector<std::array<double, 2>>& v, double x, doubl
 // The coordinate of a side of the body's box (box order: x_min, y_min, x_max, y_max).
 double plane_of(const BodySpec& b, Side s) {
   switch (s) {
-    case Side::x_min: return b.box[0];
-    case Side::x_max: return b.box[2];
-    case Side::y_min: return b.box[1];
-    case Side::y_max: return b.box[3];
+    case Side::x_min:
+      return b.box[0];
+    case Side::x_max:
+      return b.box[2];
+    case Side::y_min:
+      return b.box[1];
+    case Side::y_max:
+      return b.box[3];
   }
   return 0.0;
 }
@@ -54,9 +58,9 @@ BuiltParticles build_particles(const Scene& s) {
     const long ny = std::lround((body.box[3] - body.box[1]) / dx);
     if (!body.polygon && (std::abs(nx * dx - (body.box[2] - body.box[0])) > 1e-6 * dx ||
                           std::abs(ny * dx - (body.box[3] - body.box[1])) > 1e-6 * dx))
-      throw InputError(s.file, "bodies[" + std::to_string(b) + "].rectangle_m",
-                       "expected sides that are whole multiples of dx = " + std::to_string(dx) +
-                           " m");
+      throw InputError(
+          s.file, "bodies[" + std::to_string(b) + "].rectangle_m",
+          "expected sides that are whole multiples of dx = " + std::to_string(dx) + " m");
     for (long iy = 0; iy < std::max(1L, ny); ++iy)
       for (long ix = 0; ix < std::max(1L, nx); ++ix) {
         const double x = body.box[0] + (ix + 0.5) * dx, y = body.box[1] + (iy + 0.5) * dx;

@@ -54,7 +54,7 @@ int psetup(sunrealtype, N_Vector, N_Vector, sunbooleantype, sunbooleantype* jcur
     const double ki = P.lambda[i];
     for (std::int64_t q = L.offset[i]; q < L.offset[i + 1]; ++q) {
       const double kj = P.lambda[L.index[q]];
-      d -= 4.0 * ki * kj / (ki + kj) * G.vf[q];
+      d -= 4.0 * ki * kj / (ki + kj) * G.lw[q];
     }
     c.diag[i] = d / c.m->heat->C_app[i];
   }

@@ -328,7 +328,9 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
         if (meth == "dummy")
           bc.dummy_layers = true;
         else if (meth != "mirror")
-          b.fail("method", "expected \"mirror\" (antisymmetric images) or \"dummy\" (fixed layers), got \"" + meth + "\"");
+          b.fail("method",
+                 "expected \"mirror\" (antisymmetric images) or \"dummy\" (fixed layers), got \"" +
+                     meth + "\"");
         bc.T_C = b.number("T_C", "the prescribed temperature (degC)");
       } else if (c == "flux") {
         b.only({"name", "body", "side", "condition", "q_W_m2"});
@@ -367,8 +369,8 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   // time
   {
     const JsonReader t = r.object("time");
-    t.only({"end_s", "integrator", "scheme", "rk3_factor", "cfl", "max_dT_K", "rtol", "atol_K", "output_times_s",
-            "probe_interval_s", "vtu_interval_s"});
+    t.only({"end_s", "integrator", "scheme", "rk3_factor", "cfl", "max_dT_K", "rtol", "atol_K",
+            "output_times_s", "probe_interval_s", "vtu_interval_s"});
     s.end_s = ov.end_s ? *ov.end_s : t.positive("end_s", "the end time (s)");
     s.integrator = ov.integrator ? *ov.integrator
                                  : t.string("integrator", "\"explicit\" or \"cvode\"", "explicit");
@@ -378,7 +380,8 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     if (s.scheme != "euler" && s.scheme != "ssprk3")
       t.fail("scheme", "expected \"euler\" or \"ssprk3\", got \"" + s.scheme + "\"");
     s.rk3_factor = t.number("rk3_factor", "the SSP-RK3 step over the CFL step (-)", 1.0);
-    if (!(s.rk3_factor > 0.0 && s.rk3_factor <= 2.5)) t.fail("rk3_factor", "expected 0 < factor <= 2.5 (-)");
+    if (!(s.rk3_factor > 0.0 && s.rk3_factor <= 2.5))
+      t.fail("rk3_factor", "expected 0 < factor <= 2.5 (-)");
     s.cfl = t.number("cfl", "the CFL coefficient C_CFL (-)", 0.1);
     if (!(s.cfl > 0.0 && s.cfl <= 1.0)) t.fail("cfl", "expected 0 < C_CFL <= 1 (-)");
     s.max_dT_K = t.number("max_dT_K", "the cap on the temperature change per step (K)", 0.0);

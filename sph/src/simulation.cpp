@@ -291,8 +291,8 @@ RunResult run(Model& m, const RunOptions& o) {
       lo = std::min(lo, k.T[q]);
       e.e_inf = std::max(e.e_inf, std::abs(d));
       sq += d * d;
-      if (neumann && std::isnan(e.front) && q > 0 && (k.T[q - 1] - Tfront) * (k.T[q] - Tfront) <= 0 &&
-          k.T[q - 1] != k.T[q]) {
+      if (neumann && std::isnan(e.front) && q > 0 &&
+          (k.T[q - 1] - Tfront) * (k.T[q] - Tfront) <= 0 && k.T[q - 1] != k.T[q]) {
         const double xp = x - (ps.to[0] - ps.from[0]) / (ps.points - 1);
         e.front = xp + (Tfront - k.T[q - 1]) / (k.T[q] - k.T[q - 1]) * (x - xp);
       }
@@ -333,8 +333,8 @@ RunResult run(Model& m, const RunOptions& o) {
   if (s.reference) {
     nlohmann::json e = nlohmann::json::array();
     for (const ProfileError& pe : res.errors) {
-      nlohmann::json x = {
-          {"profile", pe.profile}, {"time_s", pe.time}, {"e_inf", pe.e_inf}, {"e_2", pe.e_2},
+      nlohmann::json x = {{"profile", pe.profile},     {"time_s", pe.time},
+                          {"e_inf", pe.e_inf},         {"e_2", pe.e_2},
                           {"overshoot", pe.overshoot}, {"undershoot", pe.undershoot}};
       if (!std::isnan(pe.front_ref)) {
         x["front_m"] = std::isnan(pe.front) ? nlohmann::json() : nlohmann::json(pe.front);

@@ -101,7 +101,7 @@ class HeatKernel {
         const std::int32_t j = L_.index[q];
         const double dT = T[j] - Ti;
         const double kj = k[j];
-        s += (4.0 * ki * kj / (ki + kj)) * dT * G_.vf[q];
+        s += (4.0 * ki * kj / (ki + kj)) * dT * G_.lw[q];
         for (int m = 0; m < D; ++m) g[m] += dT * G_.gw[D * q + m];
       }
       if (o_.first_order_correction)

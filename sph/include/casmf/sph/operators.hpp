@@ -3,7 +3,9 @@
 // and reused by every physics kernel: rigid scenes build it once.
 #pragma once
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "casmf/sph/kernel.hpp"
@@ -15,6 +17,10 @@ namespace casmf::sph {
 struct GeometryOptions {
   bool corrected = true;        // eq. 52 corrected gradient; false gives symmetric pairs
   double max_condition = 50.0;  // L falls back to the identity beyond this condition number
+  // Laplacian weights renormalised so that the trace form of eq. 53 is exact for quadratic
+  // fields on any particle arrangement: lw_ij = V_j F_ij r^T B_i r / |r|^2 with the symmetric
+  // B_i solving sum_j lw_ij r r^T = I; B_i = I on a regular interior lattice.
+  bool laplacian_correction = true;
 };
 
 template <int D>
@@ -22,7 +28,8 @@ struct PairGeometry {
   // per pair k of row i (neighbour j): V_j grad^W_ij (D values), V_j F_ij, and r_ji
   std::vector<double> gw;  // size D * pairs
   std::vector<double> vf;  // size pairs: V_j r_ji . grad^W_ij / |r_ji|^2 (>= 0 in the interior)
-  // per row: S_i = sum_j V_j r_ji F_ij (vanishes on a regular interior lattice), Shepard sum
+  std::vector<double> lw;  // size pairs: Laplacian weights (vf when not renormalised)
+  // per row: S_i = sum_j lw_ij r_ji (vanishes on a regular interior lattice), Shepard sum
   std::vector<double> S;               // size D * rows
   std::vector<double> shepard;         // sum_j V_j W_ij including j = i
   std::vector<std::uint8_t> fallback;  // 1 when L was ill-conditioned (uncorrected gradient)
@@ -38,6 +45,7 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
   PairGeometry<D> G;
   G.gw.assign(D * L.pairs(), 0.0);
   G.vf.assign(L.pairs(), 0.0);
+  G.lw.assign(L.pairs(), 0.0);
   G.S.assign(D * rows, 0.0);
   G.shepard.assign(rows, 0.0);
   G.fallback.assign(rows, 0);
@@ -66,7 +74,12 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
         G.fallback[i] = 1;
       }
     }
-    Vec Si = Vec::Zero();
+    // symmetric-tensor index pairs (a, b), a <= b
+    constexpr int NS = D * (D + 1) / 2;
+    std::array<std::pair<int, int>, NS> ab;
+    for (int a = 0, c = 0; a < D; ++a)
+      for (int b = a; b < D; ++b) ab[c++] = {a, b};
+    Eigen::Matrix<double, NS, NS> A = Eigen::Matrix<double, NS, NS>::Zero();
     for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
       const std::int32_t j = L.index[k];
       Vec r;
@@ -75,7 +88,34 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
       const Vec g = Lc * (-K.dWdr(d) / d * r);
       for (int m = 0; m < D; ++m) G.gw[D * k + m] = P.V[j] * g[m];
       G.vf[k] = P.V[j] * r.dot(g) / (d * d);
-      Si += G.vf[k] * r;
+      // row (a,b): sum_j vf r_a r_b (r^T B r)/|r|^2 = delta_ab, unknowns B_cd (c <= d)
+      for (int p = 0; p < NS; ++p)
+        for (int q = 0; q < NS; ++q) {
+          const auto [a, b] = ab[p];
+          const auto [c, e] = ab[q];
+          A(p, q) += G.vf[k] * r[a] * r[b] * r[c] * r[e] * (c == e ? 1.0 : 2.0) / (d * d);
+        }
+    }
+    Mat B = Mat::Identity();
+    if (opt.corrected && opt.laplacian_correction && !G.fallback[i]) {
+      Eigen::Matrix<double, NS, 1> rhs;
+      for (int p = 0; p < NS; ++p) rhs[p] = ab[p].first == ab[p].second ? 1.0 : 0.0;
+      const Eigen::FullPivLU<Eigen::Matrix<double, NS, NS>> lu(A);
+      if (lu.isInvertible() && lu.rcond() * opt.max_condition * opt.max_condition >= 1.0) {
+        const Eigen::Matrix<double, NS, 1> b = lu.solve(rhs);
+        for (int p = 0; p < NS; ++p) {
+          B(ab[p].first, ab[p].second) = b[p];
+          B(ab[p].second, ab[p].first) = b[p];
+        }
+      }
+    }
+    Vec Si = Vec::Zero();
+    for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+      const std::int32_t j = L.index[k];
+      Vec r;
+      for (int m = 0; m < D; ++m) r[m] = P.x[m][j] - P.x[m][i];
+      G.lw[k] = G.vf[k] * r.dot(B * r) / r.squaredNorm();
+      Si += G.lw[k] * r;
     }
     for (int m = 0; m < D; ++m) G.S[D * i + m] = Si[m];
   }
@@ -130,7 +170,7 @@ double diffusion(const NeighbourList& L, const PairGeometry<D>& G, const std::ve
     const std::int32_t j = L.index[q];
     const double df = f[j] - fi;
     const double kj = k[j];
-    s += 2.0 * (2.0 * ki * kj / (ki + kj)) * df * G.vf[q];
+    s += 2.0 * (2.0 * ki * kj / (ki + kj)) * df * G.lw[q];
     if (first_order_correction)
       for (int m = 0; m < D; ++m) g[m] += df * G.gw[D * q + m];
   }

@@ -34,11 +34,11 @@ struct BoundarySpec {
   int body = 0;
   Side side = Side::x_min;
   Type type = Type::zero_flux;
-  double T_C = 0.0;      // temperature
+  double T_C = 0.0;           // temperature
   bool dummy_layers = false;  // temperature by fixed dummy layers instead of antisymmetric images
-  double q = 0.0;        // flux into the body, W/m^2
-  double h_c = 0.0;      // Robin coefficient, W/m^2/K
-  double T_env_C = 0.0;  // Robin ambient temperature
+  double q = 0.0;             // flux into the body, W/m^2
+  double h_c = 0.0;           // Robin coefficient, W/m^2/K
+  double T_env_C = 0.0;       // Robin ambient temperature
 };
 
 struct InitialRegion {

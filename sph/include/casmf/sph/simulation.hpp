@@ -49,7 +49,7 @@ struct ProfileError {
   std::string profile;
   double time = 0, e_inf = 0, e_2 = 0;
   double overshoot = 0, undershoot = 0;  // beyond the reference's range, over scale
-  double front = NAN, front_ref = NAN;  // neumann
+  double front = NAN, front_ref = NAN;   // neumann
 };
 
 struct RunResult {
