@@ -82,7 +82,7 @@ std::vector<double> fv_conduction(const std::vector<Piece>& init, double L, doub
       double change = 0.0;
       for (int i = 0; i < cells; ++i) change = std::max(change, std::abs(d[i] - Tk[i]));
       Tk = d;
-      if (change < 1e-13) break;
+      if (change < 1e-12) break;
     }
     Tm1 = Tn;
     Tn = Tk;

@@ -14,6 +14,28 @@ namespace {
 
 using nlohmann::json;
 
+// Required keys: a missing one is reported with what was expected (JsonReader only says
+// "missing").
+void need(const JsonReader& r, const std::string& k, const std::string& what) {
+  if (!r.has(k)) r.fail(k, "missing: expected " + what);
+}
+double req_number(const JsonReader& r, const std::string& k, const std::string& what) {
+  need(r, k, what);
+  return r.number(k, what);
+}
+double req_positive(const JsonReader& r, const std::string& k, const std::string& what) {
+  need(r, k, what);
+  return r.positive(k, what);
+}
+std::string req_string(const JsonReader& r, const std::string& k, const std::string& what) {
+  need(r, k, what);
+  return r.string(k, what);
+}
+JsonReader req_object(const JsonReader& r, const std::string& k, const std::string& what) {
+  need(r, k, what);
+  return r.object(k);
+}
+
 // Array access in the JsonReader style: the element readers carry "key[i]" in messages.
 const json& array_at(const JsonReader& r, const std::string& k, const std::string& what) {
   if (!r.has(k)) r.fail(k, "missing: expected " + what);
@@ -50,14 +72,14 @@ std::array<double, 4> box(const JsonReader& r, const std::string& k) {
 ThermalProperties read_thermal(const JsonReader& t, double rho_i) {
   t.only({"lambda_s", "lambda_l", "lambda_i", "c_s", "c_l", "c_i", "rho_s", "rho_l", "mixing"});
   ThermalProperties th;
-  th.lambda_s = t.positive("lambda_s", "the solid conductivity (W/m/K)");
-  th.lambda_l = t.positive("lambda_l", "the water conductivity (W/m/K)");
-  th.lambda_i = t.positive("lambda_i", "the ice conductivity (W/m/K)");
-  th.c_s = t.positive("c_s", "the solid heat capacity (J/kg/K)");
-  th.c_l = t.positive("c_l", "the water heat capacity (J/kg/K)");
-  th.c_i = t.positive("c_i", "the ice heat capacity (J/kg/K)");
-  th.rho_s = t.positive("rho_s", "the solid density (kg/m^3)");
-  th.rho_l = t.positive("rho_l", "the water density (kg/m^3)");
+  th.lambda_s = req_positive(t, "lambda_s", "the solid conductivity (W/m/K)");
+  th.lambda_l = req_positive(t, "lambda_l", "the water conductivity (W/m/K)");
+  th.lambda_i = req_positive(t, "lambda_i", "the ice conductivity (W/m/K)");
+  th.c_s = req_positive(t, "c_s", "the solid heat capacity (J/kg/K)");
+  th.c_l = req_positive(t, "c_l", "the water heat capacity (J/kg/K)");
+  th.c_i = req_positive(t, "c_i", "the ice heat capacity (J/kg/K)");
+  th.rho_s = req_positive(t, "rho_s", "the solid density (kg/m^3)");
+  th.rho_l = req_positive(t, "rho_l", "the water density (kg/m^3)");
   th.rho_i = rho_i;
   const std::string mix = t.string("mixing", "\"geometric\" or \"arithmetic\"", "geometric");
   if (mix == "geometric")
@@ -80,34 +102,34 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
     for (const char* k : {"file", "porosity", "thermal", "sfcc"})
       if (r.has(k))
         r.fail(k, "not allowed with rho_c_J_m3K (a constant-capacity material has no mixture)");
-    m.rho_c = r.positive("rho_c_J_m3K", "the volumetric heat capacity (J/m^3/K)");
+    m.rho_c = req_positive(r, "rho_c_J_m3K", "the volumetric heat capacity (J/m^3/K)");
     if (!r.has("lambda_W_mK")) r.fail("lambda_W_mK", "missing: expected a conductivity (W/m/K)");
     if (r.json().at("lambda_W_mK").is_object()) {
       const JsonReader l = r.object("lambda_W_mK");
       l.only({"type", "a", "b"});
-      const std::string t = l.string("type", "\"constant\" or \"exp\"");
-      m.law.a = l.positive("a", "the conductivity factor a (W/m/K)");
+      const std::string t = req_string(l, "type", "\"constant\" or \"exp\"");
+      m.law.a = req_positive(l, "a", "the conductivity factor a (W/m/K)");
       if (t == "exp") {
         m.law.type = ConductivityLaw::Type::exp;
-        m.law.b = l.number("b", "the exponent b of a exp(b T_C) (1/degC)");
+        m.law.b = req_number(l, "b", "the exponent b of a exp(b T_C) (1/degC)");
       } else if (t != "constant") {
         l.fail("type", "expected \"constant\" or \"exp\", got \"" + t + "\"");
       }
     } else {
-      m.law.a = r.positive("lambda_W_mK", "the conductivity (W/m/K)");
+      m.law.a = req_positive(r, "lambda_W_mK", "the conductivity (W/m/K)");
     }
     if (advection || r.has("rho_c_adv_J_m3K"))
-      m.rho_c_adv = r.positive("rho_c_adv_J_m3K", "the (rho c) of the moving water (J/m^3/K)");
+      m.rho_c_adv = req_positive(r, "rho_c_adv_J_m3K", "the (rho c) of the moving water (J/m^3/K)");
     return m;
   }
   m.mixture = true;
   if (r.has("lambda_W_mK")) r.fail("lambda_W_mK", "only allowed with rho_c_J_m3K");
-  m.porosity = r.number("porosity", "the porosity (-)");
+  m.porosity = req_number(r, "porosity", "the porosity (-)");
   if (!(m.porosity > 0.0 && m.porosity < 1.0)) r.fail("porosity", "expected 0 < n < 1 (-)");
   if (r.has("file")) {
     for (const char* k : {"thermal", "sfcc", "Tf_C", "Lf_J_kg", "rho_i_kg_m3"})
       if (r.has(k)) r.fail(k, "not allowed with \"file\" (the material file gives it)");
-    std::filesystem::path p = r.string("file", "a material file path (relative to the scene)");
+    std::filesystem::path p = req_string(r, "file", "a material file path (relative to the scene)");
     if (p.is_relative()) p = std::filesystem::path(dir) / p;
     const Material mat = load_material(p.string());
     if (!mat.thermal)
@@ -120,7 +142,7 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
     cc.Tf = kZeroCelsius + r.number("Tf_C", "the freezing point (degC)", 0.0);
     cc.Lf = r.number("Lf_J_kg", "the latent heat of fusion (J/kg)", cc.Lf);
     cc.rho_i = r.number("rho_i_kg_m3", "the ice density (kg/m^3)", cc.rho_i);
-    m.props = read_thermal(r.object("thermal"), cc.rho_i);
+    m.props = read_thermal(req_object(r, "thermal", "a thermal object"), cc.rho_i);
     if (r.has("sfcc")) {
       m.curve = freezing_curve_from_json(r.object("sfcc"), cc);
       m.has_curve = true;
@@ -135,7 +157,7 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
 }
 
 Side read_side(const JsonReader& r) {
-  const std::string s = r.string("side", "x_min, x_max, y_min or y_max");
+  const std::string s = req_string(r, "side", "x_min, x_max, y_min or y_max");
   if (s == "x_min") return Side::x_min;
   if (s == "x_max") return Side::x_max;
   if (s == "y_min") return Side::y_min;
@@ -161,7 +183,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   s.name = r.string("name", "a scene name", std::filesystem::path(file).stem().string());
   s.dimension = r.integer("dimension", "the dimension (2)", 2);
   if (s.dimension != 2) r.fail("dimension", "expected 2 (3D is not available yet)");
-  s.dx = ov.dx ? *ov.dx : r.positive("dx_m", "the particle spacing (m)");
+  s.dx = ov.dx ? *ov.dx : req_positive(r, "dx_m", "the particle spacing (m)");
   if (!(s.dx > 0.0)) r.fail("dx_m", "expected a particle spacing > 0 (m)");
   s.h_ratio = r.number("h_over_dx", "the smoothing-length ratio h/dx (-)", 1.2);
   if (!(s.h_ratio >= 1.0 && s.h_ratio <= 2.0)) r.fail("h_over_dx", "expected 1 <= h/dx <= 2 (-)");
@@ -184,7 +206,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
 
   // thermal options (read before materials: advection needs rho_c_adv)
   if (r.has("thermal")) {
-    const JsonReader t = r.object("thermal");
+    const JsonReader t = req_object(r, "thermal", "a thermal object");
     t.only({"gradient", "first_order_correction", "max_condition", "advection", "stabilisation",
             "latent_heat", "free_surface"});
     const std::string g = t.string("gradient", "\"corrected\" or \"symmetric\"", "corrected");
@@ -224,7 +246,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       const JsonReader f = t.object("free_surface");
       f.only({"T_C", "threshold"});
       s.free_surface = true;
-      s.free_surface_T_C = f.number("T_C", "the free-surface temperature (degC)");
+      s.free_surface_T_C = req_number(f, "T_C", "the free-surface temperature (degC)");
       s.free_surface_threshold =
           f.number("threshold", "the Shepard-sum threshold of the free surface (-)", 0.84);
       if (!(s.free_surface_threshold > 0.0 && s.free_surface_threshold < 1.0))
@@ -235,7 +257,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   // materials
   std::map<std::string, int> mat_index;
   {
-    const JsonReader m = r.object("materials");
+    const JsonReader m = req_object(r, "materials", "the materials object");
     if (m.json().empty()) r.fail("materials", "expected at least one material");
     for (const auto& [name, v] : m.json().items()) {
       (void)v;
@@ -290,8 +312,8 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
           const JsonReader l(la[k], file, b.key("layers[" + std::to_string(k) + "]"));
           l.only({"y_min_m", "y_max_m", "material"});
           Layer L;
-          L.y_min = l.number("y_min_m", "the bottom of the layer (m)");
-          L.y_max = l.number("y_max_m", "the top of the layer (m)");
+          L.y_min = req_number(l, "y_min_m", "the bottom of the layer (m)");
+          L.y_max = req_number(l, "y_max_m", "the top of the layer (m)");
           if (!(L.y_max > L.y_min)) l.fail("y_max_m", "expected y_max_m > y_min_m (m)");
           L.material = material_of(l, "material");
           body.layers.push_back(L);
@@ -312,12 +334,13 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       if (s.bodies.size() == 1 && !b.has("body")) {
         bc.body = 0;
       } else {
-        const std::string bn = b.string("body", "the name of the body the boundary belongs to");
+        const std::string bn =
+            req_string(b, "body", "the name of the body the boundary belongs to");
         if (!body_index.count(bn)) b.fail("body", "unknown body \"" + bn + "\"");
         bc.body = body_index[bn];
       }
       bc.side = read_side(b);
-      const std::string c = b.string("condition", "zero_flux, temperature, flux or robin");
+      const std::string c = req_string(b, "condition", "zero_flux, temperature, flux or robin");
       if (c == "zero_flux") {
         b.only({"name", "body", "side", "condition"});
         bc.type = BoundarySpec::Type::zero_flux;
@@ -331,16 +354,16 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
           b.fail("method",
                  "expected \"mirror\" (antisymmetric images) or \"dummy\" (fixed layers), got \"" +
                      meth + "\"");
-        bc.T_C = b.number("T_C", "the prescribed temperature (degC)");
+        bc.T_C = req_number(b, "T_C", "the prescribed temperature (degC)");
       } else if (c == "flux") {
         b.only({"name", "body", "side", "condition", "q_W_m2"});
         bc.type = BoundarySpec::Type::flux;
-        bc.q = b.number("q_W_m2", "the heat flux into the body (W/m^2)");
+        bc.q = req_number(b, "q_W_m2", "the heat flux into the body (W/m^2)");
       } else if (c == "robin") {
         b.only({"name", "body", "side", "condition", "h_W_m2K", "T_env_C"});
         bc.type = BoundarySpec::Type::robin;
-        bc.h_c = b.positive("h_W_m2K", "the heat-transfer coefficient (W/m^2/K)");
-        bc.T_env_C = b.number("T_env_C", "the ambient temperature (degC)");
+        bc.h_c = req_positive(b, "h_W_m2K", "the heat-transfer coefficient (W/m^2/K)");
+        bc.T_env_C = req_number(b, "T_env_C", "the ambient temperature (degC)");
       } else {
         b.fail("condition", "expected zero_flux, temperature, flux or robin, got \"" + c + "\"");
       }
@@ -353,25 +376,26 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
 
   // initial fields
   {
-    const JsonReader in = r.object("initial");
+    const JsonReader in = req_object(r, "initial", "the initial object");
     in.only({"T_C", "regions"});
-    s.T0_C = in.number("T_C", "the initial temperature (degC)");
+    s.T0_C = req_number(in, "T_C", "the initial temperature (degC)");
     if (in.has("regions")) {
       const json& arr = array_at(in, "regions", "a list of regions");
       for (std::size_t i = 0; i < arr.size(); ++i) {
         const JsonReader g(arr[i], file, in.key("regions[" + std::to_string(i) + "]"));
         g.only({"box_m", "T_C"});
-        s.regions.push_back({box(g, "box_m"), g.number("T_C", "the region's temperature (degC)")});
+        s.regions.push_back(
+            {box(g, "box_m"), req_number(g, "T_C", "the region's temperature (degC)")});
       }
     }
   }
 
   // time
   {
-    const JsonReader t = r.object("time");
+    const JsonReader t = req_object(r, "time", "the time object");
     t.only({"end_s", "integrator", "scheme", "rk3_factor", "cfl", "max_dT_K", "rtol", "atol_K",
             "output_times_s", "probe_interval_s", "vtu_interval_s"});
-    s.end_s = ov.end_s ? *ov.end_s : t.positive("end_s", "the end time (s)");
+    s.end_s = ov.end_s ? *ov.end_s : req_positive(t, "end_s", "the end time (s)");
     s.integrator = ov.integrator ? *ov.integrator
                                  : t.string("integrator", "\"explicit\" or \"cvode\"", "explicit");
     if (s.integrator != "explicit" && s.integrator != "cvode")
@@ -415,7 +439,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
         const JsonReader p(arr[i], file, o.key("profiles[" + std::to_string(i) + "]"));
         p.only({"name", "from_m", "to_m", "points"});
         ProfileSpec ps;
-        ps.name = p.string("name", "a profile name");
+        ps.name = req_string(p, "name", "a profile name");
         ps.from = point(p, "from_m", "the start point [x, y] (m)");
         ps.to = point(p, "to_m", "the end point [x, y] (m)");
         ps.points = p.integer("points", "the number of points (>= 2)");
@@ -429,9 +453,9 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
         const JsonReader p(arr[i], file, o.key("probes[" + std::to_string(i) + "]"));
         p.only({"name", "at_m", "follow"});
         ProbeSpec ps;
-        ps.name = p.string("name", "a probe name");
+        ps.name = req_string(p, "name", "a probe name");
         ps.at = point(p, "at_m", "the probe point [x, y] (m)");
-        const std::string f = p.string("follow", "\"particle\" or \"point\"");
+        const std::string f = req_string(p, "follow", "\"particle\" or \"point\"");
         if (f == "particle")
           ps.follow_particle = true;
         else if (f != "point")
@@ -446,15 +470,15 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     const JsonReader f = r.object("reference");
     f.only({"type", "scale_K", "length_m", "T_boundary_C", "cells"});
     ReferenceSpec ref;
-    ref.type = f.string("type", "conduction_series, fv_1d, advection_vga or neumann");
+    ref.type = req_string(f, "type", "conduction_series, fv_1d, advection_vga or neumann");
     if (ref.type != "conduction_series" && ref.type != "fv_1d" && ref.type != "advection_vga" &&
         ref.type != "neumann")
       f.fail("type", "expected conduction_series, fv_1d, advection_vga or neumann, got \"" +
                          ref.type + "\"");
-    ref.scale_K = f.positive("scale_K", "the error scale (K)");
-    ref.length_m = f.positive("length_m", "the slab or column length (m)");
+    ref.scale_K = req_positive(f, "scale_K", "the error scale (K)");
+    ref.length_m = req_positive(f, "length_m", "the slab or column length (m)");
     if (ref.type == "advection_vga" || ref.type == "neumann")
-      ref.T_boundary_C = f.number("T_boundary_C", "the inlet or surface temperature (degC)");
+      ref.T_boundary_C = req_number(f, "T_boundary_C", "the inlet or surface temperature (degC)");
     ref.cells = f.integer("cells", "the number of finite-volume cells", 2000);
     if (ref.cells < 10) f.fail("cells", "expected at least 10 cells");
     const HeatMaterial& m0 = s.materials[0];

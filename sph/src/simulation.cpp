@@ -152,7 +152,7 @@ double Reference::operator()(double x, double t) {
     return conduction_series(init_, r.length_m, M.law.a / M.rho_c, x, t);
   if (r.type == "fv_1d") {
     if (t != cached_t_) {
-      fv_ = fv_conduction(init_, r.length_m, M.rho_c, M.law, r.cells, t, t / 4000.0);
+      fv_ = fv_conduction(init_, r.length_m, M.rho_c, M.law, r.cells, t, t / 2000.0);
       cached_t_ = t;
     }
     return fv_sample(fv_, r.length_m, x);

@@ -18,11 +18,17 @@ json box_scene(double dx, bool symmetric, bool enthalpy, bool freezing) {
   json mat = freezing ? json{{"porosity", 0.4},
                              {"Tf_C", 0.0},
                              {"thermal",
-                              {{"lambda_s", 2.0}, {"lambda_l", 0.6}, {"lambda_i", 2.22},
-                               {"c_s", 837.0}, {"c_l", 4190.0}, {"c_i", 2095.0},
-                               {"rho_s", 2650.0}, {"rho_l", 1000.0}}},
+                              {{"lambda_s", 2.0},
+                               {"lambda_l", 0.6},
+                               {"lambda_i", 2.22},
+                               {"c_s", 837.0},
+                               {"c_l", 4190.0},
+                               {"c_i", 2095.0},
+                               {"rho_s", 2650.0},
+                               {"rho_l", 1000.0}}},
                              {"sfcc", {{"type", "linear"}, {"Tf_C", 0.0}, {"Tm_C", -1.0}}}}
-                      : json{{"rho_c_J_m3K", 2e6}, {"lambda_W_mK", {{"type", "exp"}, {"a", 1.0}, {"b", 0.1}}}};
+                      : json{{"rho_c_J_m3K", 2e6},
+                             {"lambda_W_mK", {{"type", "exp"}, {"a", 1.0}, {"b", 0.1}}}};
   json s = {
       {"dx_m", dx},
       {"physics", {"thermal"}},
@@ -82,7 +88,7 @@ TEST(Energy, CorrectedOperatorsErrorReportedAndFallsWithDx) {
   std::printf("corrected operators, energy change: %.3e (dx 0.02), %.3e (dx 0.01)\n", e1, e2);
   RecordProperty("energy_dx002", std::to_string(e1));
   RecordProperty("energy_dx001", std::to_string(e2));
-  EXPECT_GT(e1, 1e-9);  // not conservative by construction
+  EXPECT_GT(e1, 1e-9);      // not conservative by construction
   EXPECT_LT(e2, 0.5 * e1);  // measured 2.79e-2 -> 1.09e-2: first order in dx
   json j = free_box(0.01);
   j["time"]["cfl"] = 0.025;
@@ -102,7 +108,8 @@ TEST(Boundary, PrescribedFluxAddsExactlyQAT) {
 TEST(Boundary, RobinFluxAtStartMatchesHTimesJump) {
   json j = box_scene(0.01, true, false, false);
   j["initial"] = {{"T_C", 5.0}};
-  j["boundaries"][1] = {{"side", "x_max"}, {"condition", "robin"}, {"h_W_m2K", 10.0}, {"T_env_C", -5.0}};
+  j["boundaries"][1] = {
+      {"side", "x_max"}, {"condition", "robin"}, {"h_W_m2K", 10.0}, {"T_env_C", -5.0}};
   j["time"]["end_s"] = 1.0;
   const RunResult r = run_json(j);
   const double expected = 10.0 * (-10.0) * 0.1 * 1.0;  // into the body, 1 s
