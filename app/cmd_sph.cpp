@@ -104,5 +104,68 @@ const CommandRegistrar sph_reg({"sph",
                                 "[--integrator explicit|cvode] [--rtol R] [--threads N]",
                                 "run an SPH scene (thermal physics)", run_sph});
 
+
+// ---- verification cases ----
+
+sph::RunResult run_case(const std::string& name, const std::string& out_dir, sph::SceneOverrides o = {}) {
+  auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
+  sph::RunOptions ro;
+  ro.progress = false;
+  ro.out_dir = (std::filesystem::path(out_dir) / name).string();
+  return sph::run(*m, ro);
+}
+
+std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
+  std::vector<CaseRow> rows;
+  auto add = [&](const std::string& name, double err, double tol, double secs,
+                 const std::string& note) {
+    CaseRow r;
+    r.name = "sph: " + name;
+    r.error = err;
+    r.tolerance = tol;
+    r.seconds = secs;
+    r.pass = err < tol;
+    r.note = note;
+    rows.push_back(r);
+  };
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"}) {
+    const auto r = run_case(n, out_dir);
+    add(n, r.errors.back().e_inf, 5e-3, r.wall_s, "e_inf at t = 10 s, dx = 0.01 m");
+  }
+  for (const char* n : {"advection_diffusion_pe028", "advection_diffusion_pe05",
+                        "advection_diffusion_pe12"}) {
+    const auto r = run_case(n, out_dir);
+    add(n, r.errors.back().e_inf, 1e-2, r.wall_s, "e_inf at t = 1.2 s");
+  }
+  {
+    const auto r = run_case("advection_diffusion_pe200", out_dir);
+    add("advection_diffusion_pe200", r.errors.back().overshoot, 0.05, r.wall_s,
+        "overshoot at t = 0.005 s");
+  }
+  if (!quick) {
+    const auto r = run_case("advection_diffusion_pe200_unstabilised", out_dir);
+    // the unstabilised case must oscillate: pass when the overshoot exceeds 15 %
+    CaseRow c;
+    c.name = "sph: advection_diffusion_pe200_unstabilised";
+    c.error = r.errors.back().overshoot;
+    c.tolerance = 0.15;
+    c.seconds = r.wall_s;
+    c.pass = c.error > c.tolerance;
+    c.note = "overshoot must exceed the tolerance (oscillating)";
+    rows.push_back(c);
+  }
+  {
+    const auto r = run_case("neumann_freezing", out_dir);
+    double worst = 0.0;
+    for (const auto& e : r.errors) worst = std::max(worst, std::abs(e.front - e.front_ref));
+    add("neumann_freezing front", worst, 0.01, r.wall_s, "front position error (m), all times");
+    add("neumann_freezing profile", r.max_e_inf, 0.025, 0.0, "e_inf over 12 K, all times");
+  }
+  return rows;
+}
+
+const VerifyRegistrar sph_ver({"sph_heat", 50, sph_verification});
+const ReproduceRegistrar sph_rep({"sph_heat", 50, sph_verification});
+
 }  // namespace
 }  // namespace casmf::cli
