@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "casmf/io/input_error.hpp"
@@ -104,10 +106,178 @@ const CommandRegistrar sph_reg({"sph",
                                 "[--integrator explicit|cvode] [--rtol R] [--threads N]",
                                 "run an SPH scene (thermal physics)", run_sph});
 
+// ---- casmf bench sph ----
+
+// Bytes per real particle held by the particle arrays, neighbour list, pair geometry and the
+// heat kernel's work arrays.
+double memory_per_particle(const sph::Model& m) {
+  const auto& P = m.P();
+  auto b = [](const auto& v) { return double(v.capacity() * sizeof(v[0])); };
+  double t = 0.0;
+  for (const auto& x : P.x) t += b(x);
+  t += b(P.V) + b(P.kind) + b(P.source) + b(P.material) + b(P.T) + b(P.lambda) + b(P.fixed_T) +
+       b(P.mirror_sign) + b(P.mirror_offset);
+  t += b(m.nbr.offset) + b(m.nbr.index);
+  t += b(m.geom.gw) + b(m.geom.vf) + b(m.geom.lw) + b(m.geom.S) + b(m.geom.shepard) +
+       b(m.geom.fallback);
+  t += b(m.heat->C_eff) + b(m.heat->C_app) + b(m.heat->Sr) + b(m.heat->grad);
+  return t / double(P.n_real);
+}
+
+// A square of n x n particles with zero-flux mirrors, a temperature-dependent conductivity.
+nlohmann::json square_scene(int n) {
+  const double dx = 0.01, L = n * dx;
+  return {{"dx_m", dx},
+          {"physics", {"thermal"}},
+          {"materials",
+           {{"m",
+             {{"rho_c_J_m3K", 2e6}, {"lambda_W_mK", {{"type", "exp"}, {"a", 1.0}, {"b", 0.05}}}}}}},
+          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
+          {"boundaries",
+           {{{"side", "x_min"}, {"condition", "temperature"}, {"T_C", -5.0}},
+            {{"side", "x_max"}, {"condition", "zero_flux"}},
+            {{"side", "y_min"}, {"condition", "zero_flux"}},
+            {{"side", "y_max"}, {"condition", "zero_flux"}}}},
+          {"initial", {{"T_C", 2.0}}},
+          {"time", {{"end_s", 1.0}}}};
+}
+
+struct KernelRate {
+  double rate_only = 0, full_step = 0;  // particle-steps per second
+};
+
+KernelRate heat_kernel_rate(sph::Model& m, double seconds) {
+  auto& H = *m.heat;
+  std::vector<double> r;
+  const double n = double(m.P().n_real);
+  KernelRate k;
+  H.properties();
+  H.rate(r);  // warm-up
+  for (int pass = 0; pass < 2; ++pass) {
+    long reps = 0;
+    const auto t0 = Clock::now();
+    double el = 0.0;
+    while (el < seconds) {
+      if (pass == 1) H.properties();
+      H.rate(r);
+      ++reps;
+      el = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    (pass == 0 ? k.rate_only : k.full_step) = reps * n / el;
+  }
+  return k;
+}
+
+struct WPRow {
+  std::string scene, method;
+  double dx = 0, tol = 0;
+  std::size_t particles = 0;
+  long steps = 0;
+  double wall = 0, e2 = 0, einf = 0;
+};
+
+int bench_sph(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
+  set_threads(a);
+  const std::string out = a.option("out", "out/bench/sph");
+  const double secs = std::stod(a.option("seconds", "1.0"));
+  const bool full = a.flag("full"), quick = a.flag("quick");
+  make_output_dir(out);
+  std::vector<WPRow> rows;
+  auto one = [&](const std::string& name, const std::string& method, double dx, double tol) {
+    sph::SceneOverrides o;
+    o.vtu = false;
+    if (dx > 0) o.dx = dx;
+    if (method == "cvode") {
+      o.integrator = "cvode";
+      o.rtol = tol;
+    }
+    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
+    sph::RunOptions ro;
+    ro.progress = true;
+    const sph::RunResult r = sph::run(*m, ro);
+    WPRow w{name,
+            method,
+            m->scene.dx,
+            tol,
+            m->P().n_real,
+            r.steps,
+            r.wall_s,
+            r.errors.back().e_2,
+            r.errors.back().e_inf};
+    std::printf(
+        "%-28s %-8s dx %-6g tol %-6g particles %7zu steps %7ld wall %8.3f s  e_2 %.3e  e_inf "
+        "%.3e\n",
+        name.c_str(), method.c_str(), w.dx, tol, w.particles, w.steps, w.wall, w.e2, w.einf);
+    std::fflush(stdout);
+    rows.push_back(w);
+  };
+  const std::vector<double> dxs =
+      quick ? std::vector<double>{0.04, 0.02} : std::vector<double>{0.04, 0.02, 0.01, 0.005};
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
+    for (double dx : dxs) one(n, "explicit", dx, 0.0);
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
+    for (double tol : {1e-4, 1e-6, 1e-8}) one(n, "cvode", 0.01, tol);
+  for (const char* n :
+       {"advection_diffusion_pe028", "advection_diffusion_pe05", "advection_diffusion_pe12"})
+    for (double dx : dxs) {
+      if (dx < 0.01 && !full) continue;  // 86,400 particles: --full only
+      one(n, "explicit", dx, 0.0);
+    }
+  std::ostringstream csv;
+  csv.precision(8);
+  csv << "scene,method,dx_m,tolerance,particles,steps,wall_s,e_2,e_inf\n";
+  for (const WPRow& w : rows)
+    csv << w.scene << "," << w.method << "," << w.dx << "," << w.tol << "," << w.particles << ","
+        << w.steps << "," << w.wall << "," << w.e2 << "," << w.einf << "\n";
+  const std::string path = (std::filesystem::path(out) / "work_precision.csv").string();
+  write_file_atomic(path, csv.str());
+  std::printf("written %s\n", path.c_str());
+
+  // heat kernel alone at 1e4 and 1e5 particles, 1 and 2 threads
+  std::ostringstream rates;
+  rates << "particles,threads,neighbours_mean,bytes_per_particle,rate_particle_steps_per_s,"
+           "step_particle_steps_per_s\n";
+  const int max_threads = omp_get_max_threads();
+  for (int n : {100, 316}) {
+    auto m = sph::build_model(sph::scene_from_json(square_scene(n), "bench-square", {}));
+    const double mem = memory_per_particle(*m);
+    for (int t : {1, 2}) {
+      omp_set_num_threads(t);
+      const KernelRate k = heat_kernel_rate(*m, secs);
+      std::printf(
+          "heat kernel: %6zu particles, %d thread(s), %.1f neighbours: %.3g particle-steps/s "
+          "(rate), %.3g (properties + rate); %.0f bytes/particle\n",
+          m->P().n_real, t, m->nbr.mean(), k.rate_only, k.full_step, mem);
+      rates << m->P().n_real << "," << t << "," << m->nbr.mean() << "," << mem << "," << k.rate_only
+            << "," << k.full_step << "\n";
+    }
+  }
+  omp_set_num_threads(max_threads);
+  write_file_atomic((std::filesystem::path(out) / "heat_kernel_rates.csv").string(), rates.str());
+
+  // the figure: a script beside the code that wrote the data
+  const std::string py = "/usr/bin/python3";
+  const std::string script = data_dir() + "/../sph/scripts/plot_work_precision.py";
+  if (!std::filesystem::exists(py)) {
+    std::printf("note: %s is missing; no PNG written\n", py.c_str());
+  } else {
+    const std::string cmd = py + " " + script + " " + path + " " +
+                            (std::filesystem::path(out) / "work_precision.png").string();
+    if (std::system(cmd.c_str()) != 0)
+      std::printf("note: the plotting script failed (is matplotlib installed?); no PNG written\n");
+  }
+  return 0;
+}
+
+const BenchRegistrar sph_bench({"sph", "bench sph [--out DIR] [--quick] [--full] [--seconds S]",
+                                "work-precision of the heat scenes and heat-kernel speed",
+                                bench_sph});
 
 // ---- verification cases ----
 
-sph::RunResult run_case(const std::string& name, const std::string& out_dir, sph::SceneOverrides o = {}) {
+sph::RunResult run_case(const std::string& name, const std::string& out_dir,
+                        sph::SceneOverrides o = {}) {
   auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
   sph::RunOptions ro;
   ro.progress = false;
@@ -132,8 +302,8 @@ std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
     const auto r = run_case(n, out_dir);
     add(n, r.errors.back().e_inf, 5e-3, r.wall_s, "e_inf at t = 10 s, dx = 0.01 m");
   }
-  for (const char* n : {"advection_diffusion_pe028", "advection_diffusion_pe05",
-                        "advection_diffusion_pe12"}) {
+  for (const char* n :
+       {"advection_diffusion_pe028", "advection_diffusion_pe05", "advection_diffusion_pe12"}) {
     const auto r = run_case(n, out_dir);
     add(n, r.errors.back().e_inf, 1e-2, r.wall_s, "e_inf at t = 1.2 s");
   }

@@ -414,6 +414,8 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     if (!(s.rtol > 0.0) || !(s.atol_K > 0.0)) t.fail("rtol", "expected tolerances > 0");
     if (t.has("output_times_s")) {
       s.output_times = numbers(t, "output_times_s", "increasing output times (s)");
+      if (ov.end_s)  // a shortened run keeps the output times it reaches
+        std::erase_if(s.output_times, [&](double x) { return x > s.end_s; });
       if (!sorted_increasing(s.output_times))
         t.fail("output_times_s", "expected increasing output times (s)");
       for (double x : s.output_times)
