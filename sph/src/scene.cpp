@@ -132,6 +132,7 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
     std::filesystem::path p = req_string(r, "file", "a material file path (relative to the scene)");
     if (p.is_relative()) p = std::filesystem::path(dir) / p;
     const Material mat = load_material(p.string());
+    m.file = p.string();
     if (!mat.thermal)
       r.fail("file", "the material file " + p.string() + " has no \"thermal\" object");
     m.props = *mat.thermal;

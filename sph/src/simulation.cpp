@@ -213,7 +213,11 @@ RunResult run(Model& m, const RunOptions& o) {
   OutputWriter out(m, o.out_dir);
   Provenance prov("sph", o.argv);
   prov.set_threads(omp_get_max_threads());
-  if (!o.out_dir.empty()) prov.add_input(s.file, o.out_dir);
+  if (!o.out_dir.empty()) {
+    prov.add_input(s.file, o.out_dir);
+    for (const HeatMaterial& hm : s.materials)
+      if (!hm.file.empty()) prov.add_input(hm.file, o.out_dir);
+  }
   const Events ev = make_events(s);
   std::vector<std::unique_ptr<Reference>> refs;
   for (const ProfileSpec& p : s.profiles) refs.push_back(std::make_unique<Reference>(s, p.from[1]));

@@ -26,6 +26,7 @@ struct HeatState {
 
 struct HeatMaterial {
   std::string name;
+  std::string file;  // the material file it came from, if any (provenance)
   bool mixture = false;
   // constant model
   double rho_c = 0.0;  // J/m^3/K
