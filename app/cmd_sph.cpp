@@ -86,6 +86,7 @@ int run_sph(const std::vector<std::string>& argv) {
   sph::RunOptions o;
   o.out_dir = a.option("out", default_out("sph", file));
   o.progress = !a.flag("quiet");
+  o.figures = true;
   o.argv = argv_strings(argv);
   const sph::RunResult r = sph::run(*m, o);
   std::printf("%s: %ld steps, %.3g s wall, %.3g particle-steps/s\n", s.name.c_str(), r.steps,

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
@@ -276,6 +278,9 @@ RunResult run(Model& m, const RunOptions& o) {
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (o.progress && res.wall_s > 3.0) std::fprintf(stderr, "\n");
   res.energy_final = total_enthalpy(m);
+  std::ostringstream refcsv;
+  refcsv.precision(10);
+  refcsv << "profile,time,x,y,T_C\n";
   for (const Kept& k : kept) {
     const ProfileSpec& ps = s.profiles[k.profile];
     ProfileError e;
@@ -288,6 +293,8 @@ RunResult run(Model& m, const RunOptions& o) {
       const double f_ = double(q) / (ps.points - 1);
       const double x = ps.from[0] + f_ * (ps.to[0] - ps.from[0]);
       const double ref = (*refs[k.profile])(x, k.t);
+      refcsv << ps.name << "," << k.t << "," << x << ","
+             << ps.from[1] + f_ * (ps.to[1] - ps.from[1]) << "," << ref << "\n";
       const double d = (k.T[q] - ref) / s.reference->scale_K;
       ref_hi = std::max(ref_hi, ref);
       ref_lo = std::min(ref_lo, ref);
@@ -354,9 +361,22 @@ RunResult run(Model& m, const RunOptions& o) {
   }
   j["provenance"] = prov.finish();
   res.summary = j;
-  if (!o.out_dir.empty())
-    write_file_atomic((std::filesystem::path(o.out_dir) / "summary.json").string(),
-                      j.dump(2) + "\n");
+  if (!o.out_dir.empty()) {
+    const std::filesystem::path dir(o.out_dir);
+    if (s.reference) write_file_atomic((dir / "reference.csv").string(), refcsv.str());
+    write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
+    if (o.figures && !s.profiles.empty()) {
+      const std::string py = "/usr/bin/python3";
+      if (!std::filesystem::exists(py)) {
+        std::fprintf(stderr, "note: %s is missing; no figures written\n", py.c_str());
+      } else {
+        const std::string cmd = py + " " + CASMF_SPH_SCRIPTS_DIR + "/plot_profiles.py " +
+                                dir.string() + " > /dev/null 2>&1";
+        if (std::system(cmd.c_str()) != 0)
+          std::fprintf(stderr, "note: plot_profiles.py failed (matplotlib?); no figures written\n");
+      }
+    }
+  }
   return res;
 }
 

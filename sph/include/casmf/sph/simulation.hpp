@@ -43,6 +43,7 @@ struct RunOptions {
   std::string out_dir;            // empty: no files
   bool progress = true;           // progress line on stderr for long runs
   std::vector<std::string> argv;  // for provenance
+  bool figures = false;           // profiles.png by sph/scripts/plot_profiles.py
 };
 
 struct ProfileError {
