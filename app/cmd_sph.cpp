@@ -39,8 +39,7 @@ void set_threads(const Args& a) {
 // Prints counts, every time-step limit, the binding one and the projected cost.
 int check_scene(sph::Model& m) {
   const auto& P = m.P();
-  const sph::StepLimits L =
-      m.scene.integrator == "explicit" ? sph::step_limits(m) : sph::step_limits(m);
+  const sph::StepLimits L = sph::step_limits(m);
   std::vector<double> r;
   const int reps = 5;
   const auto t0 = Clock::now();

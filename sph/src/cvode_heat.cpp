@@ -111,9 +111,7 @@ void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_eve
       progress(tret, ns);
       res.sim_time = tret;
     }
-    long nfls = 0;
-    CVodeGetNumLinRhsEvals(mem, &nfls);
-    res.rhs_evals = c.nf;
+    res.rhs_evals = c.nf;  // includes the difference-quotient Jacobian-vector products
   } catch (...) {
     CVodeFree(&mem);
     SUNLinSolFree(LS);
