@@ -264,6 +264,11 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       (void)v;
       mat_index[name] = int(s.materials.size());
       s.materials.push_back(read_material(m.object(name), name, s.dir, s.advection));
+      // n Sr w needs a porosity: a constant-capacity material would silently carry no flux
+      if (s.seepage_velocity && !s.materials.back().mixture)
+        m.fail(name,
+               "thermal.advection.seepage_velocity_m_s needs mixture materials (with a "
+               "porosity); give darcy_flux_m_s (m/s) for constant-capacity materials");
     }
   }
   auto material_of = [&](const JsonReader& b, const std::string& k) {

@@ -131,6 +131,11 @@ TEST(BadScenes, RejectedWithFileKeyAndExpectation) {
   EXPECT_TRUE(has(m, "follow") && has(m, "particle")) << m;
   m = rejected([](auto& j) { j["thermal"] = {{"advection", {{"darcy_flux_m_s", {1.0}}}}}; });
   EXPECT_TRUE(has(m, "darcy_flux_m_s") && has(m, "m/s")) << m;
+  m = rejected([](auto& j) {
+    j["materials"]["slab"]["rho_c_adv_J_m3K"] = 10.0;
+    j["thermal"] = {{"advection", {{"seepage_velocity_m_s", {1.0, 0.0}}}}};
+  });
+  EXPECT_TRUE(has(m, "materials.slab") && has(m, "porosity")) << m;
   m = rejected([](auto& j) { j["reference"]["type"] = "guess"; });
   EXPECT_TRUE(has(m, "reference.type") && has(m, "conduction_series")) << m;
 }
@@ -153,4 +158,19 @@ TEST(CommandLine, ExitCodes) {
   EXPECT_EQ(code(bin + " sph " + bad), 3);
   EXPECT_EQ(code(bin + " sph"), 2);
   EXPECT_EQ(code(bin + " sph " + scene_path("conduction_lambda1") + " --check"), 0);
+}
+
+TEST(CommandLine, CheckPrintsCountsAndLimits) {
+  const std::string bin = std::string(CASMF_BIN_DIR) + "/casmf";
+  const std::string out = (std::filesystem::temp_directory_path() / "casmf_check_out.txt").string();
+  ASSERT_EQ(std::system((bin + " sph " + scene_path("advection_diffusion_pe12") + " --check > " +
+                         out + " 2>&1")
+                            .c_str()),
+            0);
+  std::ifstream f(out);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(has(text, "2400 real")) << text;  // 600 x 4 particles
+  EXPECT_TRUE(has(text, "neighbours per particle: mean 20.00")) << text;
+  EXPECT_TRUE(has(text, "binding: advection")) << text;  // 0.1 h / (10 * 0.2) < 0.1 h^2 / 0.05
+  EXPECT_TRUE(has(text, "projected:")) << text;
 }
