@@ -1,0 +1,341 @@
+// The SPH room on the command line: `casmf sph SCENE.json [--out DIR] [--check]`, the bench
+// `casmf bench sph`, and the SPH verification cases of `casmf verify` and `casmf reproduce`.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "casmf/io/input_error.hpp"
+#include "casmf/io/output.hpp"
+#include "casmf/sph/simulation.hpp"
+#include "cli.hpp"
+
+namespace casmf::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+sph::SceneOverrides overrides(const Args& a) {
+  sph::SceneOverrides o;
+  if (a.options.count("dx")) o.dx = std::stod(a.options.at("dx"));
+  if (a.options.count("end")) o.end_s = std::stod(a.options.at("end"));
+  if (a.options.count("integrator")) o.integrator = a.options.at("integrator");
+  if (a.options.count("rtol")) o.rtol = std::stod(a.options.at("rtol"));
+  return o;
+}
+
+void set_threads(const Args& a) {
+  if (!a.options.count("threads")) return;
+  const int n = std::stoi(a.options.at("threads"));
+  if (n < 1) throw UsageError("--threads: expected a positive integer");
+  omp_set_num_threads(n);
+}
+
+// Prints counts, every time-step limit, the binding one and the projected cost.
+int check_scene(sph::Model& m) {
+  const auto& P = m.P();
+  const sph::StepLimits L = sph::step_limits(m);
+  std::vector<double> r;
+  const int reps = 5;
+  const auto t0 = Clock::now();
+  for (int k = 0; k < reps; ++k) {
+    m.heat->properties();
+    m.heat->rate(r);
+  }
+  const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / reps;
+  std::printf("scene %s (%s)\n", m.scene.name.c_str(), m.scene.file.c_str());
+  std::printf("particles: %zu real, %zu mirror, %zu dummy; %zu on a detected free surface\n",
+              P.n_real, m.built.n_mirror, m.built.n_dummy, m.n_free_surface);
+  std::printf("neighbours per particle: mean %.2f, max %zu; L fallbacks: %zu\n", m.nbr.mean(),
+              m.nbr.max(), m.geom.n_fallback);
+  std::printf(
+      "time-step limits (s): solid n/a (no mechanics), water n/a (no hydraulics), heat %.4g, "
+      "advection %s\n",
+      L.heat, std::isfinite(L.advection) ? std::to_string(L.advection).c_str() : "n/a");
+  std::printf("cap on |dT| per step: %s\n",
+              std::isfinite(L.max_dT_K) ? (std::to_string(L.max_dT_K) + " K").c_str() : "none");
+  if (m.scene.integrator == "explicit") {
+    const double steps = std::ceil(m.scene.end_s / L.dt);
+    std::printf("binding: %s, dt = %.4g s (C_CFL = %g)\n", L.binding.c_str(), L.dt, m.scene.cfl);
+    std::printf("projected: %.0f steps, %.3g s wall time (%.3g s per step measured)\n", steps,
+                steps * per_step, per_step);
+  } else {
+    std::printf(
+        "integrator: CVODE BDF + GMRES, rtol %g, atol %g K; explicit limit would be %.4g s\n",
+        m.scene.rtol, m.scene.atol_K, L.dt);
+  }
+  return 0;
+}
+
+int run_sph(const std::vector<std::string>& argv) {
+  const Args a =
+      parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads"}, {"check", "quiet"});
+  if (a.positional.size() != 1)
+    throw UsageError("usage: casmf sph SCENE.json [--out DIR] [--check]");
+  set_threads(a);
+  const std::string file = a.positional[0];
+  const sph::Scene s = sph::load_scene(file, overrides(a));
+  auto m = sph::build_model(s);
+  if (a.flag("check")) return check_scene(*m);
+  sph::RunOptions o;
+  o.out_dir = a.option("out", default_out("sph", file));
+  o.progress = !a.flag("quiet");
+  o.figures = true;
+  o.argv = argv_strings(argv);
+  const sph::RunResult r = sph::run(*m, o);
+  std::printf("%s: %ld steps, %.3g s wall, %.3g particle-steps/s\n", s.name.c_str(), r.steps,
+              r.wall_s, r.wall_s > 0 ? r.steps * double(m->P().n_real) / r.wall_s : 0.0);
+  for (const auto& e : r.errors)
+    std::printf("  %s t = %g s: e_inf = %.3e, e_2 = %.3e, overshoot %.3e, undershoot %.3e%s\n",
+                e.profile.c_str(), e.time, e.e_inf, e.e_2, e.overshoot, e.undershoot,
+                std::isnan(e.front_ref) ? ""
+                                        : (", front " + std::to_string(e.front) + " m (ref " +
+                                           std::to_string(e.front_ref) + " m)")
+                                              .c_str());
+  std::printf("written %s\n", o.out_dir.c_str());
+  return 0;
+}
+
+const CommandRegistrar sph_reg({"sph",
+                                "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
+                                "[--integrator explicit|cvode] [--rtol R] [--threads N]",
+                                "run an SPH scene (thermal physics)", run_sph});
+
+// ---- casmf bench sph ----
+
+// Bytes per real particle held by the particle arrays, neighbour list, pair geometry and the
+// heat kernel's work arrays.
+double memory_per_particle(const sph::Model& m) {
+  const auto& P = m.P();
+  auto b = [](const auto& v) { return double(v.capacity() * sizeof(v[0])); };
+  double t = 0.0;
+  for (const auto& x : P.x) t += b(x);
+  t += b(P.V) + b(P.kind) + b(P.source) + b(P.material) + b(P.T) + b(P.lambda) + b(P.fixed_T) +
+       b(P.mirror_sign) + b(P.mirror_offset);
+  t += b(m.nbr.offset) + b(m.nbr.index);
+  t += b(m.geom.gw) + b(m.geom.vf) + b(m.geom.lw) + b(m.geom.S) + b(m.geom.shepard) +
+       b(m.geom.fallback);
+  t += b(m.heat->C_eff) + b(m.heat->C_app) + b(m.heat->Sr) + b(m.heat->grad);
+  return t / double(P.n_real);
+}
+
+// A square of n x n particles with zero-flux mirrors, a temperature-dependent conductivity.
+nlohmann::json square_scene(int n) {
+  const double dx = 0.01, L = n * dx;
+  return {{"dx_m", dx},
+          {"physics", {"thermal"}},
+          {"materials",
+           {{"m",
+             {{"rho_c_J_m3K", 2e6}, {"lambda_W_mK", {{"type", "exp"}, {"a", 1.0}, {"b", 0.05}}}}}}},
+          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
+          {"boundaries",
+           {{{"side", "x_min"}, {"condition", "temperature"}, {"T_C", -5.0}},
+            {{"side", "x_max"}, {"condition", "zero_flux"}},
+            {{"side", "y_min"}, {"condition", "zero_flux"}},
+            {{"side", "y_max"}, {"condition", "zero_flux"}}}},
+          {"initial", {{"T_C", 2.0}}},
+          {"time", {{"end_s", 1.0}}}};
+}
+
+struct KernelRate {
+  double rate_only = 0, full_step = 0;  // particle-steps per second
+};
+
+KernelRate heat_kernel_rate(sph::Model& m, double seconds) {
+  auto& H = *m.heat;
+  std::vector<double> r;
+  const double n = double(m.P().n_real);
+  KernelRate k;
+  H.properties();
+  H.rate(r);  // warm-up
+  for (int pass = 0; pass < 2; ++pass) {
+    long reps = 0;
+    const auto t0 = Clock::now();
+    double el = 0.0;
+    while (el < seconds) {
+      if (pass == 1) H.properties();
+      H.rate(r);
+      ++reps;
+      el = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    (pass == 0 ? k.rate_only : k.full_step) = reps * n / el;
+  }
+  return k;
+}
+
+struct WPRow {
+  std::string scene, method;
+  double dx = 0, tol = 0;
+  std::size_t particles = 0;
+  long steps = 0;
+  double wall = 0, e2 = 0, einf = 0;
+};
+
+int bench_sph(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
+  set_threads(a);
+  const std::string out = a.option("out", "out/bench/sph");
+  const double secs = std::stod(a.option("seconds", "1.0"));
+  const bool full = a.flag("full"), quick = a.flag("quick");
+  make_output_dir(out);
+  std::vector<WPRow> rows;
+  auto one = [&](const std::string& name, const std::string& method, double dx, double tol) {
+    sph::SceneOverrides o;
+    o.vtu = false;
+    if (dx > 0) o.dx = dx;
+    if (method == "cvode") {
+      o.integrator = "cvode";
+      o.rtol = tol;
+    }
+    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
+    sph::RunOptions ro;
+    ro.progress = true;
+    const sph::RunResult r = sph::run(*m, ro);
+    WPRow w{name,
+            method,
+            m->scene.dx,
+            tol,
+            m->P().n_real,
+            r.steps,
+            r.wall_s,
+            r.errors.back().e_2,
+            r.errors.back().e_inf};
+    std::printf(
+        "%-28s %-8s dx %-6g tol %-6g particles %7zu steps %7ld wall %8.3f s  e_2 %.3e  e_inf "
+        "%.3e\n",
+        name.c_str(), method.c_str(), w.dx, tol, w.particles, w.steps, w.wall, w.e2, w.einf);
+    std::fflush(stdout);
+    rows.push_back(w);
+  };
+  const std::vector<double> dxs =
+      quick ? std::vector<double>{0.04, 0.02} : std::vector<double>{0.04, 0.02, 0.01, 0.005};
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
+    for (double dx : dxs) one(n, "explicit", dx, 0.0);
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
+    for (double tol : {1e-4, 1e-6, 1e-8}) one(n, "cvode", 0.01, tol);
+  for (const char* n :
+       {"advection_diffusion_pe028", "advection_diffusion_pe05", "advection_diffusion_pe12"})
+    for (double dx : dxs) {
+      if (dx < 0.01 && !full) continue;  // 86,400 particles: --full only
+      one(n, "explicit", dx, 0.0);
+    }
+  std::ostringstream csv;
+  csv.precision(8);
+  csv << "scene,method,dx_m,tolerance,particles,steps,wall_s,e_2,e_inf\n";
+  for (const WPRow& w : rows)
+    csv << w.scene << "," << w.method << "," << w.dx << "," << w.tol << "," << w.particles << ","
+        << w.steps << "," << w.wall << "," << w.e2 << "," << w.einf << "\n";
+  const std::string path = (std::filesystem::path(out) / "work_precision.csv").string();
+  write_file_atomic(path, csv.str());
+  std::printf("written %s\n", path.c_str());
+
+  // heat kernel alone at 1e4 and 1e5 particles, 1 and 2 threads
+  std::ostringstream rates;
+  rates << "particles,threads,neighbours_mean,bytes_per_particle,rate_particle_steps_per_s,"
+           "step_particle_steps_per_s\n";
+  const int max_threads = omp_get_max_threads();
+  for (int n : {100, 316}) {
+    auto m = sph::build_model(sph::scene_from_json(square_scene(n), "bench-square", {}));
+    const double mem = memory_per_particle(*m);
+    for (int t : {1, 2}) {
+      omp_set_num_threads(t);
+      const KernelRate k = heat_kernel_rate(*m, secs);
+      std::printf(
+          "heat kernel: %6zu particles, %d thread(s), %.1f neighbours: %.3g particle-steps/s "
+          "(rate), %.3g (properties + rate); %.0f bytes/particle\n",
+          m->P().n_real, t, m->nbr.mean(), k.rate_only, k.full_step, mem);
+      rates << m->P().n_real << "," << t << "," << m->nbr.mean() << "," << mem << "," << k.rate_only
+            << "," << k.full_step << "\n";
+    }
+  }
+  omp_set_num_threads(max_threads);
+  write_file_atomic((std::filesystem::path(out) / "heat_kernel_rates.csv").string(), rates.str());
+
+  // the figure: a script beside the code that wrote the data
+  const std::string py = "/usr/bin/python3";
+  const std::string script = data_dir() + "/../sph/scripts/plot_work_precision.py";
+  if (!std::filesystem::exists(py)) {
+    std::printf("note: %s is missing; no PNG written\n", py.c_str());
+  } else {
+    const std::string cmd = py + " " + script + " " + path + " " +
+                            (std::filesystem::path(out) / "work_precision.png").string();
+    if (std::system(cmd.c_str()) != 0)
+      std::printf("note: the plotting script failed (is matplotlib installed?); no PNG written\n");
+  }
+  return 0;
+}
+
+const BenchRegistrar sph_bench({"sph", "bench sph [--out DIR] [--quick] [--full] [--seconds S]",
+                                "work-precision of the heat scenes and heat-kernel speed",
+                                bench_sph});
+
+// ---- verification cases ----
+
+sph::RunResult run_case(const std::string& name, const std::string& out_dir,
+                        sph::SceneOverrides o = {}) {
+  auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
+  sph::RunOptions ro;
+  ro.progress = false;
+  ro.out_dir = (std::filesystem::path(out_dir) / name).string();
+  return sph::run(*m, ro);
+}
+
+std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
+  std::vector<CaseRow> rows;
+  auto add = [&](const std::string& name, double err, double tol, double secs,
+                 const std::string& note) {
+    CaseRow r;
+    r.name = "sph: " + name;
+    r.error = err;
+    r.tolerance = tol;
+    r.seconds = secs;
+    r.pass = err < tol;
+    r.note = note;
+    rows.push_back(r);
+  };
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"}) {
+    const auto r = run_case(n, out_dir);
+    add(n, r.errors.back().e_inf, 5e-3, r.wall_s, "e_inf at t = 10 s, dx = 0.01 m");
+  }
+  for (const char* n :
+       {"advection_diffusion_pe028", "advection_diffusion_pe05", "advection_diffusion_pe12"}) {
+    const auto r = run_case(n, out_dir);
+    add(n, r.errors.back().e_inf, 1e-2, r.wall_s, "e_inf at t = 1.2 s");
+  }
+  {
+    const auto r = run_case("advection_diffusion_pe200", out_dir);
+    add("advection_diffusion_pe200", r.errors.back().overshoot, 0.05, r.wall_s,
+        "overshoot at t = 0.005 s");
+  }
+  if (!quick) {
+    const auto r = run_case("advection_diffusion_pe200_unstabilised", out_dir);
+    // the unstabilised case must oscillate: pass when the overshoot exceeds 15 %
+    CaseRow c;
+    c.name = "sph: advection_diffusion_pe200_unstabilised";
+    c.error = r.errors.back().overshoot;
+    c.tolerance = 0.15;
+    c.seconds = r.wall_s;
+    c.pass = c.error > c.tolerance;
+    c.note = "overshoot must exceed the tolerance (oscillating)";
+    rows.push_back(c);
+  }
+  {
+    const auto r = run_case("neumann_freezing", out_dir);
+    double worst = 0.0;
+    for (const auto& e : r.errors) worst = std::max(worst, std::abs(e.front - e.front_ref));
+    add("neumann_freezing front", worst, 0.01, r.wall_s, "front position error (m), all times");
+    add("neumann_freezing profile", r.max_e_inf, 0.025, 0.0, "e_inf over 12 K, all times");
+  }
+  return rows;
+}
+
+const VerifyRegistrar sph_ver({"sph_heat", 50, sph_verification});
+const ReproduceRegistrar sph_rep({"sph_heat", 50, sph_verification});
+
+}  // namespace
+}  // namespace casmf::cli
