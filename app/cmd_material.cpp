@@ -59,7 +59,7 @@ struct Rate {
   size_t n = 0;
 };
 
-Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds) {
+[[gnu::noinline]] Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds) {
   Rate r;
   if (v.empty()) return r;
   long calls = 0, iters = 0;
@@ -84,7 +84,8 @@ Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds)
 }
 
 int bench_material(const std::vector<std::string>& argv) {
-  const Args a = parse(argv, {"out", "material", "seconds"}, {});
+  const Args a = parse(argv, {"out", "material", "seconds", "only"}, {});
+  const std::string only = a.option("only", "");
   const std::string mat = a.option("material", data_dir() + "/params/table1.json");
   const std::string out = a.option("out", "out/bench/material");
   const double secs = std::stod(a.option("seconds", "1.0"));
@@ -102,6 +103,7 @@ int bench_material(const std::vector<std::string>& argv) {
   for (auto [name, set] : {std::pair<const char*, const std::vector<Sample>*>{"elastic", &el},
                            {"lc_plastic", &lc},
                            {"lc_si_plastic", &lcsi}}) {
+    if (!only.empty() && only != name) continue;
     const Rate r = time_set(m, *set, secs);
     std::printf("%-16s %8zu %16.0f %12.3f %12.2f\n", name, r.n, r.per_second, r.micro, r.iters);
     csv << name << "," << r.n << "," << r.per_second << "," << r.micro << "," << r.iters << "\n";
@@ -112,7 +114,7 @@ int bench_material(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const BenchRegistrar bench_reg({"material", "bench material [--material FILE] [--seconds S]",
+const BenchRegistrar bench_reg({"material", "bench material [--material FILE] [--seconds S] [--only KIND]",
                                 "integrations per second of elastic, LC and LC+SI steps",
                                 bench_material});
 

@@ -277,14 +277,11 @@ bool finite_state(const MaterialState& s) {
 
 // A purely elastic step in closed form: stress and tangent without the Newton machinery.
 // Duals carry d/d eps_v (direction 0) and d/d si (direction 1, through Sr).
-void elastic_step_closed_form(const Ctx& c, const MaterialState& n, const StepInput& in,
-                              const Vec6& sn, const Vec6& de, double dsi_dT, StepResult& out) {
+void elastic_step_closed_form(const Ctx& c, const ElasticStep<Dual<2>>& el, const MaterialState& n,
+                              const StepInput& in, const Vec6& sn, const Vec6& de, double dsi_dT,
+                              StepResult& out) {
   using D2 = Dual<2>;
   const CasmfParams& P = *c.P;
-  const D2 eps = D2::variable(c.z[0], 0);
-  D2 Sr(c.Sr);
-  Sr.d[1] = c.dSr;
-  const ElasticStep<D2> el = elastic_step(c.pn, eps, Sr, c.v, P);
   const D2 G = P.shear_factor() * el.K_sec;
   const Vec6 I = identity6();
   MaterialState& s = out.state;
@@ -412,7 +409,8 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   StepResult out;
   const double si1 = in.prescribed_suction ? in.si_np1 : P.sfcc.cc.suction(in.T_np1);
   const double dsi_dT = in.prescribed_suction ? 0.0 : P.sfcc.cc.dsuction_dT(in.T_np1);
-  const double Sr1 = P.sfcc.from_suction(si1).Sr;
+  const SaturationValue sv1 = P.sfcc.from_suction(si1);
+  const double Sr1 = sv1.Sr;
   out.si = si1;
   out.Sr = Sr1;
   const double v = 1.0 + n.e;
@@ -422,7 +420,8 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   const Vec6 de = deviator(deps_m);
   const double pn = mean_pressure(n.sig);
   const double ps = P.kt * si1;
-  const double lam = P.lambda_of(si1);
+  const double ebeta = std::exp(-P.beta * si1);
+  const double lam = P.lambda0 * ((1.0 - P.r) * ebeta + P.r);  // lambda(si), eq. 43
 
   Ctx c;
   c.P = &P;
@@ -436,20 +435,22 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.p0n = n.p0;
   c.s0n = n.s0;
   c.Rn = n.R;
-  {
-    const SaturationValue sv = P.sfcc.from_suction(si1);
-    c.Sr = sv.Sr;
-    c.dSr = sv.dSr;
-    c.lam = lam;
-    c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * std::exp(-P.beta * si1);
-  }
+  c.Sr = Sr1;
+  c.dSr = sv1.dSr;
+  c.lam = lam;
+  c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * ebeta;
 
   // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
   c.si = si1 > n.s0;
   const double dls0 =
       c.si ? (lam - P.kappa_s) / v * std::log((si1 + kAtmosphere) / (n.s0 + kAtmosphere)) : 0.0;
   const double p0_tr = harden_p0(n.p0, -dls0, 0.0, Sr1, v, P);
-  const ElasticStep<double> el = elastic_step(pn, c.z[0] + dls0, Sr1, v, P);
+  // The predictor carries d/d eps_v and d/d si: a purely elastic step needs nothing more.
+  using D2 = Dual<2>;
+  D2 Sr_d(Sr1);
+  Sr_d.d[1] = sv1.dSr;
+  const ElasticStep<D2> el_d = elastic_step(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
+  const ElasticStep<double> el{el_d.p.v, el_d.K_sec.v};
   const double G_tr = P.shear_factor() * el.K_sec;
   const double q_tr =
       std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G_tr * c.z[1] + 4.0 * G_tr * G_tr * c.z[2])));
@@ -522,7 +523,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
   Eval<D4> E;
   if (!c.lc && !c.si) {
-    elastic_step_closed_form(c, n, in, sn, de, dsi_dT, out);
+    elastic_step_closed_form(c, el_d, n, in, sn, de, dsi_dT, out);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
     out.step_factor = 2.0;
     return out;
