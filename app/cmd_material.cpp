@@ -24,7 +24,7 @@ struct Sample {
 
 // A strain-controlled history that visits elastic, LC-plastic and LC+SI-plastic steps.
 void build_samples(const CasmfModel& m, std::vector<Sample>& elastic, std::vector<Sample>& lc,
-                   std::vector<Sample>& lcsi) {
+                   std::vector<Sample>& lc_big, std::vector<Sample>& lcsi) {
   const double T0 = 273.15 - 3.0;
   const double si0 = m.suction(T0);
   MaterialState s = m.initial_state(-2e5 * identity6(), 0.65e6, 1.2e6 + si0, 1.21, si0);
@@ -37,6 +37,11 @@ void build_samples(const CasmfModel& m, std::vector<Sample>& elastic, std::vecto
     in.T_n = in.T_np1 = T0;
     const StepResult r = m.integrate(s, in);
     if (r.status == Status::plastic && !r.si_active) lc.push_back({s, in});
+    // ten times larger increments, as a finite-element code takes them
+    StepInput big = in;
+    big.deps = 10.0 * d;
+    const StepResult rb = m.integrate(s, big);
+    if (rb.status == Status::plastic && !rb.si_active) lc_big.push_back({s, big});
     // the same state unloaded is elastic
     StepInput un = in;
     un.deps = -0.3 * d;
@@ -91,8 +96,8 @@ int bench_material(const std::vector<std::string>& argv) {
   const double secs = std::stod(a.option("seconds", "1.0"));
   const Material M = load_material(mat);
   const CasmfModel m(M.params);
-  std::vector<Sample> el, lc, lcsi;
-  build_samples(m, el, lc, lcsi);
+  std::vector<Sample> el, lc, lcb, lcsi;
+  build_samples(m, el, lc, lcb, lcsi);
   make_output_dir(out);
   std::ostringstream csv;
   csv << "step_kind,samples,integrations_per_second,microseconds_each,mean_newton_iterations\n";
@@ -102,6 +107,7 @@ int bench_material(const std::vector<std::string>& argv) {
               "Newton its");
   for (auto [name, set] : {std::pair<const char*, const std::vector<Sample>*>{"elastic", &el},
                            {"lc_plastic", &lc},
+                           {"lc_plastic_10x", &lcb},
                            {"lc_si_plastic", &lcsi}}) {
     if (!only.empty() && only != name) continue;
     const Rate r = time_set(m, *set, secs);
@@ -114,7 +120,8 @@ int bench_material(const std::vector<std::string>& argv) {
   return 0;
 }
 
-const BenchRegistrar bench_reg({"material", "bench material [--material FILE] [--seconds S] [--only KIND]",
+const BenchRegistrar bench_reg({"material",
+                                "bench material [--material FILE] [--seconds S] [--only KIND]",
                                 "integrations per second of elastic, LC and LC+SI steps",
                                 bench_material});
 

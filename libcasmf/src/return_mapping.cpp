@@ -251,23 +251,29 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
     ratio = q / qtr;
     gratio = (gq - ratio * gqt) / qtr;
   }
-  // dz/deps (4 x 6)
-  Eigen::Matrix<double, 4, 6> Z = Eigen::Matrix<double, 4, 6>::Zero();
+  // dz/deps_J: (-1 for normal J, w_J s_n,J, 2 w_J de_J, 0); the rows of d(p, q/q_tr, G)/deps
+  double dp[6], dr[6], dG[6];
   for (int j = 0; j < 6; ++j) {
     const double w = ddot_weight(j);
-    Z(0, j) = j < 3 ? -1.0 : 0.0;
-    Z(1, j) = w * sn[j];
-    Z(2, j) = 2.0 * w * de[j];
+    const double z0 = j < 3 ? -1.0 : 0.0, z1 = w * sn[j], z2 = 2.0 * w * de[j];
+    dp[j] = gp[0] * z0 + gp[1] * z1 + gp[2] * z2;
+    dr[j] = gratio[0] * z0 + gratio[1] * z1 + gratio[2] * z2;
+    dG[j] = gG[0] * z0 + gG[1] * z1 + gG[2] * z2;
   }
-  const Eigen::Matrix<double, 1, 6> dp = gp.transpose() * Z;
-  const Eigen::Matrix<double, 1, 6> dr = gratio.transpose() * Z;
-  const Eigen::Matrix<double, 1, 6> dG = gG.transpose() * Z;
-  const Vec6 str = sn + 2.0 * G * de;
-  const Vec6 I = identity6();
-  Mat6 Pdev = Mat6::Identity();
-  Pdev.topLeftCorner<3, 3>().array() -= 1.0 / 3.0;
-  C = -I * dp + str * dr + ratio * (2.0 * de * dG + 2.0 * G * Pdev);
-  dsig_dsi = -I * gp[3] + str * gratio[3] + ratio * 2.0 * de * gG[3];
+  // C = -I (x) dp + s_tr (x) dr + ratio (2 de (x) dG + 2 G P_dev)
+  const double g2 = 2.0 * G * ratio;
+  for (int i = 0; i < 6; ++i) {
+    const double str_i = sn[i] + 2.0 * G * de[i];
+    const double de2_i = 2.0 * ratio * de[i];
+    for (int j = 0; j < 6; ++j) {
+      double v = str_i * dr[j] + de2_i * dG[j];
+      if (i < 3) v -= dp[j];
+      if (i == j) v += g2;
+      if (i < 3 && j < 3) v -= g2 / 3.0;
+      C(i, j) = v;
+    }
+    dsig_dsi[i] = str_i * gratio[3] + de2_i * gG[3] - (i < 3 ? gp[3] : 0.0);
+  }
 }
 
 bool finite_state(const MaterialState& s) {
