@@ -76,7 +76,7 @@ TEST(Robustness, HundredThousandRandomSteps) {
   EXPECT_EQ(c.nan, 0);
   EXPECT_EQ(c.R_violations, 0);
   EXPECT_GE(c.total, 95000);
-  // Failures are flagged, never silent. Measured: 80 of 100,000 (0.08 %), at states within a
+  // Failures are flagged, never silent. Measured: 76 of 100,000 (0.08 %), at states within a
   // few kPa of the tension apex with the SI mechanism active, where the explicit reference
   // integrator cannot integrate the step either.
   EXPECT_LT(c.status[int(Status::failed)], c.total / 1000);
