@@ -66,6 +66,7 @@ WorkPrecision compare(const PathResult& run, int increments, const PathResult& r
                    : 1.0;
   w.failed = run.failed && run.failure_is_error;
   w.seconds = run.seconds;
+  w.sub_increments = run.sub_increments;
   return w;
 }
 
@@ -109,7 +110,7 @@ std::vector<WorkPrecision> bench_path(const PathSpec& spec, const BenchOptions& 
 std::string work_precision_csv(const std::vector<WorkPrecision>& rows) {
   std::ostringstream o;
   o << "method,increments_per_stage,tolerance,wall_time_s,max_err_q,rms_err_q,max_err_ev,"
-       "rms_err_ev,failure_si_rel_error\n";
+       "rms_err_ev,failure_si_rel_error,sub_increments\n";
   char b[512];
   for (const auto& w : rows) {
     std::snprintf(b, sizeof b, "%s,%d,%.3g,%.6g,%.6g,%.6g,%.6g,%.6g,", w.method.c_str(),
@@ -119,7 +120,7 @@ std::string work_precision_csv(const std::vector<WorkPrecision>& rows) {
       std::snprintf(b, sizeof b, "%.6g", w.failure_si_error);
       o << b;
     }
-    o << "\n";
+    o << "," << w.sub_increments << "\n";
   }
   return o.str();
 }

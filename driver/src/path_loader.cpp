@@ -80,15 +80,22 @@ Material read_material(const JsonReader& top, const std::string& file, PathSpec&
   }
 }
 
-Stage read_stage(const JsonReader& r, const CasmfParams& P) {
+double read_substep_tolerance(const JsonReader& r, double dflt) {
+  const double v = r.number("substep_tolerance", "a local error tolerance (-), 0 for off", dflt);
+  if (!(v >= 0.0 && v < 1e-1)) r.fail("substep_tolerance", "expected 0 <= tol < 0.1");
+  return v;
+}
+
+Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_tolerance) {
   Stage st;
   const std::string ts = r.string("type", "a stage type");
   if (!parse_type(ts, st.type))
     r.fail("type", "unknown stage type '" + ts +
                        "' (expected temperature, isotropic, pq, triaxial_drained, "
                        "triaxial_undrained, oedometric, simple_shear or mixed)");
-  std::set<std::string> allowed = {"type",  "name",      "increments", "to_C",
-                                   "to_si", "stop_when", "on_failure", "tolerance"};
+  std::set<std::string> allowed = {"type",       "name",      "increments",
+                                   "to_C",       "to_si",     "stop_when",
+                                   "on_failure", "tolerance", "substep_tolerance"};
   switch (st.type) {
     case StageType::temperature:
       break;
@@ -134,6 +141,7 @@ Stage read_stage(const JsonReader& r, const CasmfParams& P) {
     r.fail("to_C", "a temperature stage needs to_C or to_si");
   st.tolerance = r.number("tolerance", "a relative tolerance (-)", 1e-10);
   if (!(st.tolerance > 0.0 && st.tolerance < 1e-2)) r.fail("tolerance", "expected 0 < tol < 1e-2");
+  st.substep_tolerance = read_substep_tolerance(r, substep_tolerance);
   const std::string of = r.string("on_failure", "error or stop", "error");
   if (of != "error" && of != "stop") r.fail("on_failure", "expected \"error\" or \"stop\"");
   st.stop_on_failure = of == "stop";
@@ -220,7 +228,9 @@ PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
   PathSpec spec;
   spec.file = file;
   const JsonReader top(j, file);
-  top.only({"material", "material_overrides", "initial", "stages", "name", "description"});
+  top.only({"material", "material_overrides", "initial", "stages", "name", "description",
+            "substep_tolerance"});
+  const double substep_tolerance = read_substep_tolerance(top, kDefaultSubstepTolerance);
   spec.material = read_material(top, file, spec);
   const CasmfParams& P = spec.material.params;
   const CasmfModel model(P);
@@ -301,7 +311,7 @@ PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
   for (size_t i = 0; i < sj.size(); ++i) {
     const std::string key = "stages[" + std::to_string(i) + "]";
     if (!sj[i].is_object()) throw InputError(file, key, "expected a stage object");
-    spec.stages.push_back(read_stage(JsonReader(sj[i], file, key), P));
+    spec.stages.push_back(read_stage(JsonReader(sj[i], file, key), P, substep_tolerance));
   }
   return spec;
 }

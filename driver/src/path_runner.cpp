@@ -2,6 +2,7 @@
 // components with the consistent tangent; sub-increments; loss of controllability; stop_when.
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -113,6 +114,8 @@ StagePlan plan_stage(const Stage& st, const Vec6& sig_net, const Vec6& eps, doub
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr bool kExtrapolate = true;
+constexpr double kMinSubstep = 1e-6;  // stage fraction
 
 // Round-off shear or deviatoric strain increments (1e-13 of the increment) are set to zero:
 // libcasmf's return mapping fails for a nearly isotropic trial state at the vertex of the
@@ -136,6 +139,15 @@ struct Attempt {
   std::string why;
 };
 
+// A point of the integration: the state and what the next step's predictor needs.
+struct Point {
+  MaterialState s;
+  Vec6 eps = Vec6::Zero();
+  double T = 0.0;
+  Mat6 K = Mat6::Zero();  // last tangent, for the predictor
+  Vec6 dsdT = Vec6::Zero();
+};
+
 class Runner {
  public:
   Runner(const PathSpec& s, const RunOptions& o) : spec_(s), opt_(o), model_(s.material.params) {}
@@ -143,25 +155,25 @@ class Runner {
 
  private:
   StepResult step(const MaterialState& n, const StepInput& in) const;
-  Attempt solve(const StagePlan& pl, double tol, double t_b, const Vec6& guess) const;
+  Attempt solve(const StagePlan& pl, double tol, const Point& from, double t_b,
+                const Vec6& guess) const;
+  Attempt attempt(const StagePlan& pl, const Stage& st, const Point& from, double t_b) const;
+  Point advance(const StagePlan& pl, const Attempt& a, double t_b) const;
+  double local_error(const StagePlan& pl, const Point& one, const Point& two) const;
   double control_det_ratio(const StagePlan& pl, const StepResult& r) const;
   void push_row(PathResult& res, int stage, const std::string& status, int iters);
 
   const PathSpec& spec_;
   RunOptions opt_;
   CasmfModel model_;
-  // current state
-  MaterialState s_;
-  Vec6 eps_ = Vec6::Zero();
-  double T_ = 0.0;
+  Point cur_;    // current state
+  Point plain_;  // the two half steps behind an extrapolated cur_ (fallback)
+  bool extrapolated_ = false;
   long step_ = 0;
   // stage bookkeeping
   Vec6 eps_stage0_ = Vec6::Zero();
   double q_stage0_ = 0.0, pstar_stage0_ = 0.0;
   bool undrained_ = false;
-  // last tangent, for the predictor
-  Mat6 K_ = Mat6::Zero();
-  Vec6 dsdT_ = Vec6::Zero();
 };
 
 StepResult Runner::step(const MaterialState& n, const StepInput& in) const {
@@ -179,11 +191,12 @@ StepResult Runner::step(const MaterialState& n, const StepInput& in) const {
   return r;
 }
 
-// Newton on the stress-controlled components for the step from the current state to t_b.
-Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& guess) const {
+// Newton on the stress-controlled components for the step from `from` to t_b.
+Attempt Runner::solve(const StagePlan& pl, double tol, const Point& from, double t_b,
+                      const Vec6& guess) const {
   Attempt a;
   StepInput in;
-  in.T_n = T_;
+  in.T_n = from.T;
   in.T_np1 = pl.T_start + t_b * (pl.T_end - pl.T_start);
   const double si = model_.suction(in.T_np1);
   const double Sr = model_.saturation(si);
@@ -194,7 +207,7 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
   for (int i : S)
     if (i < 3) target_star[i] -= Sr * si;
   Vec6 deps = guess;
-  for (int i : E) deps[i] = target[i] - eps_[i];
+  for (int i : E) deps[i] = target[i] - from.eps[i];
   snap(deps);
   const int ns = int(S.size());
   double scale = spec_.material.params.p_min;
@@ -202,7 +215,7 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
   const int max_it = 30;
   for (int it = 0; it <= max_it; ++it) {
     in.deps = deps;
-    a.r = step(s_, in);
+    a.r = step(from.s, in);
     a.iters += a.r.iterations;
     if (a.r.status == Status::failed) {
       a.why = "the integrator failed";
@@ -245,6 +258,99 @@ Attempt Runner::solve(const StagePlan& pl, double tol, double t_b, const Vec6& g
   return a;
 }
 
+// One (sub-)increment from `from` to the stage fraction t_b: predictor from the last tangent,
+// Newton on the stress controls, and the controllability check.
+Attempt Runner::attempt(const StagePlan& pl, const Stage& st, const Point& from, double t_b) const {
+  Vec6 guess = Vec6::Zero();
+  {
+    std::vector<int> S, E;
+    for (int i = 0; i < 6; ++i) (pl.mode[i] == Mode::stress ? S : E).push_back(i);
+    const double Tb = pl.T_start + t_b * (pl.T_end - pl.T_start);
+    const double sib = model_.suction(Tb), Srb = model_.saturation(sib);
+    const Vec6 target = pl.start + t_b * pl.delta;
+    for (int i : E) guess[i] = target[i] - from.eps[i];
+    if (!S.empty()) {
+      const int ns = int(S.size());
+      Eigen::MatrixXd A(ns, ns);
+      Eigen::VectorXd b(ns);
+      for (int a = 0; a < ns; ++a) {
+        const int i = S[a];
+        b[a] = target[i] - (i < 3 ? Srb * sib : 0.0) - from.s.sig[i] - from.dsdT[i] * (Tb - from.T);
+        for (int j : E) b[a] -= from.K(i, j) * guess[j];
+        for (int c = 0; c < ns; ++c) A(a, c) = from.K(i, S[c]);
+      }
+      const Eigen::VectorXd x = A.completeOrthogonalDecomposition().solve(b);
+      if (x.allFinite())
+        for (int a = 0; a < ns; ++a) guess[S[a]] = x[a];
+    }
+  }
+  Attempt a = solve(pl, st.tolerance, from, t_b, guess);
+  if (a.ok && pl.n_stress() > 0) {
+    const double ratio = control_det_ratio(pl, a.r);
+    if (!(ratio > -opt_.singular_tolerance)) {
+      a.ok = false;
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "tangent on the stress-controlled components is singular "
+                    "(det ratio to elastic %.3g)",
+                    ratio);
+      a.why = buf;
+    }
+  }
+  return a;
+}
+
+Point Runner::advance(const StagePlan& pl, const Attempt& a, double t_b) const {
+  Point p;
+  p.s = a.r.state;
+  // an isotropic state to round-off is made exactly isotropic (see snap())
+  if (deviatoric_q(p.s.sig) < 1e-12 * std::abs(mean_pressure(p.s.sig)))
+    p.s.sig = -mean_pressure(p.s.sig) * identity6();
+  p.eps = a.deps;  // the caller adds the start strain
+  p.T = pl.T_start + t_b * (pl.T_end - pl.T_start);
+  p.K = a.r.tangent;
+  p.dsdT = a.r.dsig_dT;
+  return p;
+}
+
+// Richardson extrapolation of step doubling: the step's error is first order, so two half steps
+// carry half the error of one step and 2 two - one cancels its leading term. Applied to the
+// stress, strains, void ratio and hardening variables; s0 (a maximum of the suction) is exact,
+// R is kept in (0, 1]. Falls back on the two half steps where extrapolation leaves the state's
+// admissible range.
+Point extrapolated(const Point& two, const Point& one) {
+  if (!kExtrapolate) return two;
+  Point x = two;
+  auto ex = [](double a, double b) { return 2.0 * a - b; };
+  x.s.sig = 2.0 * two.s.sig - one.s.sig;
+  x.eps = 2.0 * two.eps - one.eps;
+  x.s.p0 = ex(two.s.p0, one.s.p0);
+  x.s.e = ex(two.s.e, one.s.e);
+  x.s.R = std::min(1.0, ex(two.s.R, one.s.R));
+  x.s.ev_p = ex(two.s.ev_p, one.s.ev_p);
+  x.s.eq_p = std::max(0.0, ex(two.s.eq_p, one.s.eq_p));
+  x.s.ev_sp = ex(two.s.ev_sp, one.s.ev_sp);
+  if (!(x.s.p0 > 0.0 && x.s.e > 0.0 && x.s.R > 0.0 && x.s.sig.allFinite())) return two;
+  return x;
+}
+
+// Local error estimate of step doubling: the difference between one step and two half steps
+// over the same sub-increment, in the quantities the controls leave free (strain of the
+// stress-controlled components, stress relative to the largest stress component of the strain-
+// controlled ones) and in the void ratio (relative to the specific volume).
+double Runner::local_error(const StagePlan& pl, const Point& one, const Point& two) const {
+  const double sscale = std::max({one.s.sig.cwiseAbs().maxCoeff(), two.s.sig.cwiseAbs().maxCoeff(),
+                                  spec_.material.params.p_min});
+  double err = std::abs(one.s.e - two.s.e) / (1.0 + two.s.e);
+  for (int i = 0; i < 6; ++i) {
+    if (pl.mode[i] == Mode::stress)
+      err = std::max(err, std::abs(one.eps[i] - two.eps[i]));
+    else
+      err = std::max(err, std::abs(one.s.sig[i] - two.s.sig[i]) / sscale);
+  }
+  return err;
+}
+
 // det of the algorithmic tangent restricted to the stress-controlled components, relative to
 // that of the elastic tangent at the same state (1 elastic, <= 0 beyond a limit point).
 double Runner::control_det_ratio(const StagePlan& pl, const StepResult& r) const {
@@ -275,15 +381,15 @@ void Runner::push_row(PathResult& res, int stage, const std::string& status, int
   Row w;
   w.stage = stage;
   w.step = step_;
-  w.T = T_;
-  w.si = model_.suction(T_);
+  w.T = cur_.T;
+  w.si = model_.suction(cur_.T);
   w.Sr = model_.saturation(w.si);
-  w.state = s_;
-  w.eps = eps_;
-  const Vec6 d = eps_ - eps_stage0_;
+  w.state = cur_.s;
+  w.eps = cur_.eps;
+  const Vec6 d = cur_.eps - eps_stage0_;
   w.ea_stage = -d[2];
   w.ev_stage = volumetric_strain(d);
-  w.pc = model_.pc(s_.p0, w.si);
+  w.pc = model_.pc(cur_.s.p0, w.si);
   if (undrained_ && w.si <= 0.0) {
     w.has_u = true;
     w.u_exc = (w.q() - q_stage0_) / 3.0 - (w.p_star() - pstar_stage0_);
@@ -296,9 +402,9 @@ void Runner::push_row(PathResult& res, int stage, const std::string& status, int
 PathResult Runner::run() {
   const auto t0 = Clock::now();
   PathResult res;
-  T_ = spec_.T0;
-  const double si0 = model_.suction(T_);
-  s_ = model_.initial_state(spec_.sig_star0, spec_.p0, std::max(spec_.s0, si0), spec_.e0, si0);
+  cur_.T = spec_.T0;
+  const double si0 = model_.suction(cur_.T);
+  cur_.s = model_.initial_state(spec_.sig_star0, spec_.p0, std::max(spec_.s0, si0), spec_.e0, si0);
   push_row(res, 0, "elastic", 0);
   for (size_t k = 0; k < spec_.stages.size(); ++k) {
     StageOutcome so;
@@ -314,101 +420,143 @@ PathResult Runner::run() {
     StageOutcome& so = res.stages[k];
     so.first_step = step_ + 1;
     so.end = "completed";
-    const double si_now = model_.suction(T_);
+    const double si_now = model_.suction(cur_.T);
     const double Sr_now = model_.saturation(si_now);
-    const StagePlan pl = plan_stage(st, net_from_star(s_.sig, Sr_now, si_now), eps_, T_);
-    eps_stage0_ = eps_;
-    q_stage0_ = deviatoric_q(s_.sig);
-    pstar_stage0_ = mean_pressure(s_.sig);
+    const StagePlan pl =
+        plan_stage(st, net_from_star(cur_.s.sig, Sr_now, si_now), cur_.eps, cur_.T);
+    eps_stage0_ = cur_.eps;
+    q_stage0_ = deviatoric_q(cur_.s.sig);
+    pstar_stage0_ = mean_pressure(cur_.s.sig);
     undrained_ = pl.undrained;
     {  // tangent for the first predictor: a zero step
       StepInput z;
-      z.T_n = z.T_np1 = T_;
-      const StepResult r0 = model_.integrate(s_, z);
-      K_ = r0.tangent;
-      dsdT_ = r0.dsig_dT;
+      z.T_n = z.T_np1 = cur_.T;
+      const StepResult r0 = model_.integrate(cur_.s, z);
+      cur_.K = r0.tangent;
+      cur_.dsdT = r0.dsig_dT;
     }
     const int n = opt_.increments_override > 0 ? opt_.increments_override : st.increments;
+    const double tol =
+        opt_.substep_tolerance >= 0.0 ? opt_.substep_tolerance : st.substep_tolerance;
+    // the explicit reference controls its own error inside each step
+    const bool adaptive = tol > 0.0 && opt_.integrator == Integrator::implicit;
+    const double h_max = 1.0 / n;  // sub-increments never exceed the user's increment
+    double h = h_max;              // preferred sub-increment (stage fraction), carried on
     double t = 0.0;
     for (int inc = 0; inc < n; ++inc) {
       const double t_b = double(inc + 1) / n;
-      double dt = t_b - t;
-      const double dt_min = dt * std::ldexp(1.0, -opt_.max_halvings);
+      double dt = adaptive ? std::min(h, t_b - t) : t_b - t;
+      const double dt_min = (t_b - t) * std::ldexp(1.0, -opt_.max_halvings);
+      // Error control does not refine below 1e-6 of the stage: near a loss of controllability
+      // the strain rate, and with it the error estimate, grow without bound.
+      const double dt_err_min = std::max(dt_min, std::min(kMinSubstep, t_b - t));
       bool sub = false, apex = false, plastic = false;
-      int iters = 0;
+      int iters = 0, accepted = 0;
       std::string why;
       while (t < t_b) {
-        const double tt = std::min(t + dt, t_b);
-        // predictor from the last tangent
-        Vec6 guess = Vec6::Zero();
-        {
-          std::vector<int> S, E;
-          for (int i = 0; i < 6; ++i) (pl.mode[i] == Mode::stress ? S : E).push_back(i);
-          const double Tb = pl.T_start + tt * (pl.T_end - pl.T_start);
-          const double sib = model_.suction(Tb), Srb = model_.saturation(sib);
-          const Vec6 target = pl.start + tt * pl.delta;
-          for (int i : E) guess[i] = target[i] - eps_[i];
-          if (!S.empty()) {
-            const int ns = int(S.size());
-            Eigen::MatrixXd A(ns, ns);
-            Eigen::VectorXd b(ns);
-            for (int a = 0; a < ns; ++a) {
-              const int i = S[a];
-              b[a] = target[i] - (i < 3 ? Srb * sib : 0.0) - s_.sig[i] - dsdT_[i] * (Tb - T_);
-              for (int j : E) b[a] -= K_(i, j) * guess[j];
-              for (int c = 0; c < ns; ++c) A(a, c) = K_(i, S[c]);
-            }
-            const Eigen::VectorXd x = A.completeOrthogonalDecomposition().solve(b);
-            if (x.allFinite())
-              for (int a = 0; a < ns; ++a) guess[S[a]] = x[a];
-          }
-        }
-        Attempt a = solve(pl, st.tolerance, tt, guess);
+        // equal sub-increments over what is left of the increment, none longer than dt
+        const double left = t_b - t;
+        const double m = std::ceil(left / dt * (1.0 - 1e-12));
+        const bool last = m <= 1.0;
+        const double tt = last ? t_b : t + left / m;
+        const double used = tt - t;
+        Attempt a = attempt(pl, st, cur_, tt);
+        ++res.step_attempts;
         iters += a.iters;
-        if (a.ok && pl.n_stress() > 0) {
-          const double ratio = control_det_ratio(pl, a.r);
-          if (!(ratio > -opt_.singular_tolerance)) {
-            a.ok = false;
-            char buf[160];
-            std::snprintf(buf, sizeof buf,
-                          "tangent on the stress-controlled components is singular "
-                          "(det ratio to elastic %.3g)",
-                          ratio);
-            a.why = buf;
+        bool ok = a.ok;
+        Point next;
+        double err = 0.0;
+        if (ok) {
+          next = advance(pl, a, tt);
+          next.eps += cur_.eps;
+        }
+        if (ok && adaptive) {  // step doubling: the same sub-increment as two half steps
+          const double tm = t + 0.5 * used;
+          Attempt b1 = attempt(pl, st, cur_, tm);
+          ++res.step_attempts;
+          iters += b1.iters;
+          ok = b1.ok;
+          if (ok) {
+            Point mid = advance(pl, b1, tm);
+            mid.eps += cur_.eps;
+            Attempt b2 = attempt(pl, st, mid, tt);
+            ++res.step_attempts;
+            iters += b2.iters;
+            ok = b2.ok;
+            if (ok) {
+              Point two = advance(pl, b2, tt);
+              two.eps += mid.eps;
+              // error per unit of stage: the errors of a stage's sub-increments add up to
+              // about tol whatever their number
+              err = local_error(pl, next, two) / (tol * used);
+              if (!std::isfinite(err)) err = 1e300;
+              if (err > 1.0 && used > dt_err_min) {  // reject: a shorter sub-increment
+                dt = std::max(used * std::max(0.2, 0.9 / err), dt_err_min);
+                h = std::min(h, dt);
+                sub = true;
+                continue;
+              }
+              apex = apex || b1.r.status == Status::apex || b2.r.status == Status::apex;
+              plastic = plastic || b1.r.status == Status::plastic || b2.r.status == Status::plastic;
+              sub = sub || b1.r.status == Status::substepped || b2.r.status == Status::substepped;
+              plain_ = two;
+              next = extrapolated(two, next);
+              extrapolated_ = kExtrapolate;
+              a.r.status = b2.r.status;
+            } else {
+              a.why = b2.why;
+            }
+          } else {
+            a.why = b1.why;
           }
         }
-        if (a.ok) {
-          s_ = a.r.state;
-          // an isotropic state to round-off is made exactly isotropic (see snap())
-          if (deviatoric_q(s_.sig) < 1e-12 * std::abs(mean_pressure(s_.sig)))
-            s_.sig = -mean_pressure(s_.sig) * identity6();
-          eps_ += a.deps;
-          T_ = pl.T_start + tt * (pl.T_end - pl.T_start);
-          K_ = a.r.tangent;
-          dsdT_ = a.r.dsig_dT;
+        if (!ok && extrapolated_) {  // restart from the two half steps, not extrapolated
+          cur_ = plain_;
+          extrapolated_ = false;
+          continue;
+        }
+        if (ok) {
+          if (!adaptive) extrapolated_ = false;
+          cur_ = next;
           t = tt;
+          ++accepted;
           apex = apex || a.r.status == Status::apex;
           plastic = plastic || a.r.status == Status::plastic;
           sub = sub || a.r.status == Status::substepped;
+          if (adaptive) {
+            // first-order step: the local error grows with the square of the sub-increment,
+            // the error per unit of stage in proportion to it
+            const double grow = std::clamp(0.9 / std::max(err, 0.45), 0.2, 2.0);
+            const double hn = std::min(h_max, used * grow);
+            if (last && used < h)  // clipped to the increment's end: used says little of h
+              h = std::min(h_max, grow < 1.0 ? std::min(h, hn) : std::max(h, hn));
+            else
+              h = hn;
+            h = std::max(h, dt_err_min);
+            dt = h;
+          }
         } else {
           why = a.why;
-          dt *= 0.5;
+          dt = 0.5 * used;
+          if (adaptive) h = std::min(h, dt);
           sub = true;
           if (dt < dt_min) break;
         }
       }
       res.newton_iterations += iters;
+      res.sub_increments += accepted;
+      sub = sub || accepted > 1;
       ++step_;
       if (t < t_b) {  // the controls cannot be met: loss of controllability
         push_row(res, si_idx, "failed", iters);
         res.failed = true;
         res.failure_is_error = !st.stop_on_failure;
         res.failure_stage = si_idx;
-        res.failure_T = T_;
+        res.failure_T = cur_.T;
         res.failure_t = t;
-        res.failure_si = model_.suction(T_);
-        res.failure_ea = -eps_[2];
-        res.failure_eq = deviatoric_strain(eps_);
+        res.failure_si = model_.suction(cur_.T);
+        res.failure_ea = -cur_.eps[2];
+        res.failure_eq = deviatoric_strain(cur_.eps);
         char buf[256];
         std::snprintf(buf, sizeof buf,
                       "stage %d (%s), increment %d of %d, at %.4g of the stage: %s", si_idx,
@@ -425,7 +573,7 @@ PathResult Runner::run() {
       const Row& w = res.rows.back();
       bool stop = false;
       for (const auto& [key, bound] : st.stop_when) {
-        const Vec6 d = eps_ - eps_stage0_;
+        const Vec6 d = cur_.eps - eps_stage0_;
         if (key == "eq_stage") stop |= deviatoric_strain(d) >= bound;
         if (key == "ea_stage") stop |= std::abs(w.ea_stage) >= bound;
         if (key == "ev_stage") stop |= std::abs(w.ev_stage) >= bound;
@@ -526,6 +674,7 @@ nlohmann::json summary_json(const PathSpec& spec, const PathResult& r) {
   }
   j["increments"] = r.rows.empty() ? 0 : r.rows.back().step;
   j["newton_iterations"] = r.newton_iterations;
+  j["sub_increments"] = r.sub_increments;
   j["wall_time_s"] = r.seconds;
   if (!r.rows.empty()) {
     const Row& w = r.rows.back();

@@ -26,9 +26,12 @@ const PathResult& reference(const std::string& name) {
   return it->second;
 }
 
-WorkPrecision implicit_error(const std::string& name, int n) {
+// substep_tolerance < 0: the path files' (the default error-controlled sub-increments); 0: one
+// step per increment, the bare step law.
+WorkPrecision implicit_error(const std::string& name, int n, double substep_tolerance = -1.0) {
   RunOptions ro;
   ro.increments_override = n;
+  ro.substep_tolerance = substep_tolerance;
   const PathResult r = run_path(load_path(kPaths + name), ro);
   return compare(r, n, reference(name), ReferenceOptions{}.points_per_stage);
 }
@@ -86,7 +89,9 @@ TEST(Reference, ExplicitIntegratorConvergesToIt) {
 }
 
 // Issue 3, section 5: on the paper's paths the implicit integrator's error against the CVODE
-// reference falls at least in proportion to the increment size. Measured in the asymptotic range
+// reference falls at least in proportion to the increment size. Checked on the bare step law
+// (substep_tolerance 0, one step per increment): error-controlled sub-increments bound the
+// error by their tolerance rather than by the increment. Measured in the asymptotic range
 // 100..3000 increments per stage: the least-squares order of the max errors in q and ev is at
 // least 0.95, and each step 100 -> 300 -> 1000 -> 3000 cuts the error by at least 0.9 of the
 // increment ratio (at 10 -> 30 increments the error is not yet asymptotic).
@@ -94,7 +99,7 @@ TEST(Reference, ImplicitErrorFallsWithIncrementSize) {
   const std::vector<int> ns = {100, 300, 1000, 3000};
   for (const char* name : {"fig5_path_a.json", "fig6_path_b.json"}) {
     std::vector<WorkPrecision> w;
-    for (int n : ns) w.push_back(implicit_error(name, n));
+    for (int n : ns) w.push_back(implicit_error(name, n, 0.0));
     auto check = [&](const char* what, auto get) {
       double sx = 0, sy = 0, sxx = 0, sxy = 0;
       for (size_t i = 0; i < ns.size(); ++i) {
@@ -123,15 +128,22 @@ TEST(Reference, ImplicitErrorFallsWithIncrementSize) {
   }
 }
 
-// Issue 3, section 5: below 1e-4 relative at 3000 increments per stage. NOT MET by the current
-// implicit integrator, which is first order with a large constant (its elastic part holds Sr at
-// the end of the step, and (1 - Sr) Ki changes fastest at the onset of freezing): measured max
-// errors in ev 7.3e-4 (path a) and 6.8e-4 (path b). Disabled so that the suite stays green;
-// run it with --gtest_also_run_disabled_tests.
-TEST(Reference, DISABLED_ImplicitErrorBelow1e4At3000) {
+// Issue 3, section 5: below 1e-4 relative at 3000 increments per stage, with the default
+// error-controlled sub-increments (the bare step law gives 7.3e-4 on path (a), 6.8e-4 on (b)).
+// Also the target of section 4: within 1e-3 at 100 increments per stage.
+TEST(Reference, ImplicitErrorBelow1e4At3000) {
   for (const char* name : {"fig5_path_a.json", "fig6_path_b.json"}) {
     const WorkPrecision w = implicit_error(name, 3000);
     EXPECT_LT(w.max_q, 1e-4) << name;
     EXPECT_LT(w.max_ev, 1e-4) << name;
+  }
+}
+
+TEST(Reference, ImplicitErrorBelow1e3At100) {
+  for (const char* name : {"fig5_path_a.json", "fig6_path_b.json", "table2_drained_m5C.json"}) {
+    const WorkPrecision w = implicit_error(name, 100);
+    EXPECT_LT(w.max_q, 1e-3) << name;
+    EXPECT_LT(w.max_ev, 1e-3) << name;
+    EXPECT_GT(w.sub_increments, 5 * 100) << name;  // the sub-increments did the work
   }
 }

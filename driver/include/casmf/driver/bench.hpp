@@ -15,6 +15,7 @@ struct WorkPrecision {
   double max_q = 0, rms_q = 0, max_ev = 0, rms_ev = 0;  // normalised by the reference's max
   double failure_si_error = -1.0;  // relative, -1 when the reference does not fail
   bool failed = false;
+  long sub_increments = 0;  // accepted sub-increments over the path (implicit, explicit)
 };
 
 // Errors of `run` against `ref` (rows at t = k/ref_points of each stage). On a failing reference

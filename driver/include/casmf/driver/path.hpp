@@ -32,6 +32,9 @@ struct ComponentControl {
   double value = 0.0;  // net stress target (Pa) or strain increment of the stage (tension +)
 };
 
+// Default of the path/stage key `substep_tolerance`.
+inline constexpr double kDefaultSubstepTolerance = 1e-3;
+
 struct Stage {
   StageType type = StageType::temperature;
   std::string name;
@@ -45,6 +48,9 @@ struct Stage {
   std::map<std::string, double> stop_when;    // quantity -> bound
   bool stop_on_failure = false;               // "on_failure": "stop"
   double tolerance = 1e-10;                   // relative tolerance of the stress controls
+  // Local error tolerance of the automatic sub-increments (step doubling, docs/path-files.md);
+  // 0 switches them off (one step per increment unless a step fails).
+  double substep_tolerance = kDefaultSubstepTolerance;
 };
 
 struct PathSpec {
@@ -99,6 +105,8 @@ struct PathResult {
   double failure_t = 0.0;  // fraction of the failing stage reached (pseudo-time of the stage)
   std::string failure_reason;
   long newton_iterations = 0;
+  long sub_increments = 0;  // accepted sub-increments over the path (>= the increments)
+  long step_attempts = 0;   // calls of the step integrator's Newton solve (incl. error estimates)
   double seconds = 0.0;
 };
 
@@ -111,6 +119,7 @@ struct RunOptions {
   int increments_override = 0;       // > 0: every stage uses this many increments
   int max_halvings = 12;             // sub-increments down to 2^-12 of an increment
   double singular_tolerance = 1e-6;  // controllability lost: det K_SS / det K_SS,el < -tol
+  double substep_tolerance = -1.0;   // >= 0: overrides every stage's substep_tolerance (0: off)
 };
 PathResult run_path(const PathSpec& spec, const RunOptions& opt = {});
 
