@@ -318,7 +318,7 @@ Point Runner::advance(const StagePlan& pl, const Attempt& a, double t_b) const {
 // stress, strains, void ratio and hardening variables; s0 (a maximum of the suction) is exact,
 // R is kept in (0, 1]. Falls back on the two half steps where extrapolation leaves the state's
 // admissible range.
-Point extrapolated(const Point& two, const Point& one) {
+Point extrapolated(const StagePlan& pl, const Point& two, const Point& one) {
   if (!kExtrapolate) return two;
   Point x = two;
   auto ex = [](double a, double b) { return 2.0 * a - b; };
@@ -330,6 +330,13 @@ Point extrapolated(const Point& two, const Point& one) {
   x.s.ev_p = ex(two.s.ev_p, one.s.ev_p);
   x.s.eq_p = std::max(0.0, ex(two.s.eq_p, one.s.eq_p));
   x.s.ev_sp = ex(two.s.ev_sp, one.s.ev_sp);
+  // the controlled components, met by both, are kept from the two half steps
+  for (int i = 0; i < 6; ++i) {
+    if (pl.mode[i] == Mode::stress)
+      x.s.sig[i] = two.s.sig[i];
+    else
+      x.eps[i] = two.eps[i];
+  }
   if (!(x.s.p0 > 0.0 && x.s.e > 0.0 && x.s.R > 0.0 && x.s.sig.allFinite())) return two;
   return x;
 }
@@ -445,7 +452,8 @@ PathResult Runner::run() {
     double t = 0.0;
     for (int inc = 0; inc < n; ++inc) {
       const double t_b = double(inc + 1) / n;
-      double dt = adaptive ? std::min(h, t_b - t) : t_b - t;
+      bool adapt = adaptive;  // off for a retry of the increment with the bare step law
+      double dt = adapt ? std::min(h, t_b - t) : t_b - t;
       const double dt_min = (t_b - t) * std::ldexp(1.0, -opt_.max_halvings);
       // Error control does not refine below 1e-6 of the stage: near a loss of controllability
       // the strain rate, and with it the error estimate, grow without bound.
@@ -453,6 +461,9 @@ PathResult Runner::run() {
       bool sub = false, apex = false, plastic = false;
       int iters = 0, accepted = 0;
       std::string why;
+      const Point start = cur_;
+      const double t_start = t;
+      const bool start_extrapolated = extrapolated_;
       while (t < t_b) {
         // equal sub-increments over what is left of the increment, none longer than dt
         const double left = t_b - t;
@@ -470,7 +481,7 @@ PathResult Runner::run() {
           next = advance(pl, a, tt);
           next.eps += cur_.eps;
         }
-        if (ok && adaptive) {  // step doubling: the same sub-increment as two half steps
+        if (ok && adapt) {  // step doubling: the same sub-increment as two half steps
           const double tm = t + 0.5 * used;
           Attempt b1 = attempt(pl, st, cur_, tm);
           ++res.step_attempts;
@@ -500,7 +511,7 @@ PathResult Runner::run() {
               plastic = plastic || b1.r.status == Status::plastic || b2.r.status == Status::plastic;
               sub = sub || b1.r.status == Status::substepped || b2.r.status == Status::substepped;
               plain_ = two;
-              next = extrapolated(two, next);
+              next = extrapolated(pl, two, next);
               extrapolated_ = kExtrapolate;
               a.r.status = b2.r.status;
             } else {
@@ -516,14 +527,14 @@ PathResult Runner::run() {
           continue;
         }
         if (ok) {
-          if (!adaptive) extrapolated_ = false;
+          if (!adapt) extrapolated_ = false;
           cur_ = next;
           t = tt;
           ++accepted;
           apex = apex || a.r.status == Status::apex;
           plastic = plastic || a.r.status == Status::plastic;
           sub = sub || a.r.status == Status::substepped;
-          if (adaptive) {
+          if (adapt) {
             // first-order step: the local error grows with the square of the sub-increment,
             // the error per unit of stage in proportion to it
             const double grow = std::clamp(0.9 / std::max(err, 0.45), 0.2, 2.0);
@@ -538,9 +549,19 @@ PathResult Runner::run() {
         } else {
           why = a.why;
           dt = 0.5 * used;
-          if (adaptive) h = std::min(h, dt);
+          if (adapt) h = std::min(h, dt);
           sub = true;
-          if (dt < dt_min) break;
+          if (dt < dt_min) {
+            if (!adapt) break;
+            // the sub-increments could not meet the controls: the increment again, from its
+            // start, with the bare step law (never worse than sub-stepping off)
+            adapt = false;
+            cur_ = start;
+            t = t_start;
+            extrapolated_ = start_extrapolated;
+            accepted = 0;
+            dt = t_b - t;
+          }
         }
       }
       res.newton_iterations += iters;

@@ -143,6 +143,16 @@ TEST(Driver, StageSplitGivesTheSameEndState) {
                    {{"type", "triaxial_drained"}, {"axial_strain", 0.06}, {"increments", 120}},
                    {{"type", "temperature"}, {"to_C", -0.5}, {"increments", 50}},
                    {{"type", "temperature"}, {"to_C", -1.0}, {"increments", 50}}});
+  {  // with the default sub-increments: they follow each stage, so the two runs agree to the
+     // error of the integration (substep_tolerance 1e-3 per stage)
+    const Row a = run(one).rows.back(), b = run(two).rows.back();
+    EXPECT_LT((a.state.sig - b.state.sig).cwiseAbs().maxCoeff(), 1e-6 * a.state.sig.norm());
+    EXPECT_LT((a.eps - b.eps).cwiseAbs().maxCoeff(), 1e-5);
+    EXPECT_LT(rel(a.state.p0, b.state.p0), 1e-4);
+  }
+  // one step per increment (the same increments in both): the same steps, to round-off
+  one["substep_tolerance"] = 0.0;
+  two["substep_tolerance"] = 0.0;
   const Row a = run(one).rows.back(), b = run(two).rows.back();
   EXPECT_LT((a.state.sig - b.state.sig).cwiseAbs().maxCoeff(), 1e-8 * a.state.sig.norm());
   EXPECT_LT((a.eps - b.eps).cwiseAbs().maxCoeff(), 1e-10);
