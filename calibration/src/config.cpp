@@ -271,8 +271,8 @@ Config config_from_json(const nlohmann::json& j, const std::string& file, bool r
   if (top.has("solver")) {
     const JsonReader s = top.object("solver");
     s.only({"max_iterations", "multistart", "seed", "loss", "loss_scale", "fd_step", "central",
-            "threads", "increments", "function_tolerance", "parameter_tolerance",
-            "gradient_tolerance"});
+            "threads", "increments", "substep_tolerance", "function_tolerance",
+            "parameter_tolerance", "gradient_tolerance"});
     SolverOptions& o = c.solver;
     o.max_iterations = s.integer("max_iterations", "an iteration limit", o.max_iterations);
     o.multistart = s.integer("multistart", "a number of extra starts", o.multistart);
@@ -285,6 +285,10 @@ Config config_from_json(const nlohmann::json& j, const std::string& file, bool r
     o.central = s.boolean("central", o.central);
     o.threads = s.integer("threads", "a thread count", o.threads);
     o.increments = s.integer("increments", "increments per stage", o.increments);
+    o.substep_tolerance = s.number("substep_tolerance", "the driver's sub-increment tolerance (-)",
+                                   o.substep_tolerance);
+    if (!(o.substep_tolerance >= 0.0 && o.substep_tolerance < 0.1))
+      s.fail("substep_tolerance", "expected 0 <= tolerance < 0.1 (0: one step per increment)");
     o.function_tolerance = s.number("function_tolerance", "a tolerance", o.function_tolerance);
     o.parameter_tolerance = s.number("parameter_tolerance", "a tolerance", o.parameter_tolerance);
     o.gradient_tolerance = s.number("gradient_tolerance", "a tolerance", o.gradient_tolerance);

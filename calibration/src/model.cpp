@@ -90,7 +90,8 @@ nlohmann::json Model::path_json(const std::vector<double>& x, int k,
                       {"description", "calibration experiment '" + e.name + "' of " + cfg_.file},
                       {"material", material},
                       {"initial", e.initial},
-                      {"stages", e.stages}};
+                      {"stages", e.stages},
+                      {"substep_tolerance", cfg_.solver.substep_tolerance}};
   return p;
 }
 
@@ -120,6 +121,7 @@ Simulation Model::simulate(const std::vector<double>& x, int k) const {
     const driver::PathSpec spec = driver::path_from_json(path_json(x, k, mat), cfg_.file);
     driver::RunOptions opt;
     opt.increments_override = cfg_.solver.increments;
+    opt.substep_tolerance = cfg_.solver.substep_tolerance;
     const driver::PathResult r = driver::run_path(spec, opt);
     const int stage = e.shearing_stage + 1;  // rows count stages from 1
     const driver::Row* before = nullptr;

@@ -164,7 +164,9 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
                                             " with the calibrated material"},
                         {"material", "calibrated.json"},
                         {"initial", e.initial},
-                        {"stages", e.stages}};
+                        {"stages", e.stages},
+                        // the integration the fit used, so the path reproduces its curves
+                        {"substep_tolerance", c.solver.substep_tolerance}};
     write_file_atomic((fs::path(dir) / "calibrated_path.json").string(), p.dump(2) + "\n");
   }
 

@@ -49,6 +49,10 @@ struct SolverOptions {
   bool central = false;   // central differences (twice the cost)
   int threads = 0;        // 0: hardware concurrency
   int increments = 0;     // > 0: overrides every stage's increments
+  // The driver's local error tolerance of sub-increments; 0 (default) integrates one step per
+  // increment, which keeps a fit's hundreds of driver runs fast: the data and the model curves
+  // of a fit then share the same discretisation.
+  double substep_tolerance = 0.0;
   double function_tolerance = 1e-10, parameter_tolerance = 1e-10, gradient_tolerance = 1e-12;
 };
 
