@@ -13,6 +13,9 @@ using ProgressFn = std::function<void(double, long)>;
 
 void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_event,
                   const ProgressFn& progress, RunResult& res);
+// Rigid thermal-hydraulic scenes: explicit heat, then pore water (explicit or TPI) per step.
+void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on_event,
+                   const ProgressFn& progress, RunResult& res);
 void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,
                const ProgressFn& progress, RunResult& res);
 

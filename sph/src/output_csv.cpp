@@ -15,6 +15,7 @@ OutputWriter::OutputWriter(Model& m, std::string dir) : m_(m), dir_(std::move(di
     fields_.push_back("Sr");
     fields_.push_back("Si");
   }
+  if (m.hydro) fields_.push_back("pl_Pa");
   profiles_.precision(10);
   probes_.precision(10);
   profiles_ << "profile,time,x,y";
@@ -48,10 +49,11 @@ std::vector<std::vector<double>> OutputWriter::field_values() const {
   std::vector<std::vector<double>> v(fields_.size(), std::vector<double>(P.size()));
   for (std::size_t i = 0; i < P.size(); ++i) {
     v[0][i] = P.T[i] - kZeroCelsius;
-    if (fields_.size() > 1) {
+    if (fields_.size() > 1 && fields_[1] == "Sr") {
       v[1][i] = m_.heat->Sr[i];
       v[2][i] = 1.0 - m_.heat->Sr[i];
     }
+    if (m_.hydro) v.back()[i] = m_.hydro->pl[i];
   }
   return v;
 }

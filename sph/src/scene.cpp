@@ -177,7 +177,7 @@ bool sorted_increasing(const std::vector<double>& v) {
 Scene scene_from_json(const json& j, const std::string& file, const SceneOverrides& ov) {
   const JsonReader r(j, file);
   r.only({"name", "description", "dimension", "dx_m", "h_over_dx", "physics", "materials", "bodies",
-          "boundaries", "thermal", "initial", "time", "outputs", "reference"});
+          "boundaries", "thermal", "hydraulic", "initial", "time", "outputs", "reference"});
   Scene s;
   s.file = file;
   s.dir = std::filesystem::path(file).parent_path().string();
@@ -190,6 +190,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   if (!(s.h_ratio >= 1.0 && s.h_ratio <= 2.0)) r.fail("h_over_dx", "expected 1 <= h/dx <= 2 (-)");
 
   // physics
+  bool hydraulic = false;
   {
     const json& p = array_at(r, "physics", "a list of physics, e.g. [\"thermal\"]");
     bool thermal = false;
@@ -197,10 +198,12 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       const std::string v = e.is_string() ? e.get<std::string>() : e.dump();
       if (v == "thermal")
         thermal = true;
-      else if (v == "hydraulic" || v == "mechanical")
-        r.fail("physics", "\"" + v + "\" is not available yet (only \"thermal\")");
+      else if (v == "hydraulic")
+        hydraulic = true;
+      else if (v == "mechanical")
+        r.fail("physics", "\"" + v + "\" is not available yet (\"thermal\", \"hydraulic\")");
       else
-        r.fail("physics", "expected \"thermal\", got " + e.dump());
+        r.fail("physics", "expected \"thermal\" or \"hydraulic\", got " + e.dump());
     }
     if (!thermal) r.fail("physics", "expected [\"thermal\"]");
   }
@@ -436,6 +439,9 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     if (!(s.probe_interval_s > 0.0)) t.fail("probe_interval_s", "expected > 0 (s)");
     if (s.vtu_interval_s < 0.0) t.fail("vtu_interval_s", "expected >= 0 (s)");
   }
+
+  if (hydraulic) read_hydraulic(r, s);
+  else if (r.has("hydraulic")) r.fail("hydraulic", "needs \"hydraulic\" in physics");
 
   // outputs
   if (r.has("outputs")) {

@@ -51,6 +51,7 @@ std::unique_ptr<Model> build_model(const Scene& s) {
   m->heat =
       std::make_unique<HeatKernel<2>>(P, m->nbr, m->geom, m->scene.materials, ho, m->built.sources);
   m->heat->properties();
+  if (s.hydraulic) build_hydraulic(*m);
   return m;
 }
 
@@ -270,7 +271,9 @@ RunResult run(Model& m, const RunOptions& o) {
                  s.name.c_str(), t, s.end_s, steps, double(steps) * m.P().n_real / el, eta);
   };
 
-  if (s.integrator == "cvode") {
+  if (s.hydraulic) {
+    run_rigid_thm(m, ev.times, on_event, progress, res);
+  } else if (s.integrator == "cvode") {
     run_cvode(m, ev.times, on_event, progress, res);
   } else {
     run_explicit(m, ev.times, on_event, progress, res);
@@ -358,6 +361,15 @@ RunResult run(Model& m, const RunOptions& o) {
                       {"errors", e},
                       {"max_e_inf", res.max_e_inf},
                       {"max_e_2", res.max_e_2}};
+  }
+  if (m.hydro) {
+    const double M1 = m.hydro->water_mass(m.heat->Sr), Min = m.hydro->inflow_volume * s.materials[0].props.rho_l;
+    j["hydraulic"] = {{"integrator", s.hydraulic->integrator},
+                      {"sweeps", m.hydro->sweeps_done},
+                      {"water_mass_initial_kg_per_m", m.hydro->mass0},
+                      {"water_mass_final_kg_per_m", M1},
+                      {"inflow_kg_per_m", Min},
+                      {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min}};
   }
   j["provenance"] = prov.finish();
   res.summary = j;

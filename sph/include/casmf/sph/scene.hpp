@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "casmf/sph/heat_material.hpp"
+#include "casmf/sph/hydraulic_scene.hpp"
 
 namespace casmf::sph {
 
@@ -104,6 +105,7 @@ struct Scene {
   std::vector<ProfileSpec> profiles;
   std::vector<ProbeSpec> probes;
   std::optional<ReferenceSpec> reference;
+  std::optional<HydraulicSpec> hydraulic;  // with "hydraulic" in physics
 };
 
 // Values that tests, the bench and the command line may force after reading.

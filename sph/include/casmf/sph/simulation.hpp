@@ -9,6 +9,7 @@
 
 #include "casmf/sph/boundary.hpp"
 #include "casmf/sph/heat.hpp"
+#include "casmf/sph/hydraulic.hpp"
 #include "casmf/sph/neighbours.hpp"
 #include "casmf/sph/operators.hpp"
 #include "casmf/sph/reference.hpp"
@@ -24,12 +25,15 @@ struct Model {
   NeighbourList nbr;
   PairGeometry<2> geom;
   std::unique_ptr<HeatKernel<2>> heat;
+  std::unique_ptr<HydraulicKernel> hydro;  // with the hydraulic physics
   std::size_t n_free_surface = 0;
   Particles<2>& P() { return built.P; }
   const Particles<2>& P() const { return built.P; }
 };
 
 std::unique_ptr<Model> build_model(const Scene& s);
+// The hydraulic kernel of a scene with the hydraulic physics (called by build_model).
+void build_hydraulic(Model& m);
 
 struct StepLimits {
   double heat = INFINITY, advection = INFINITY, max_dT_K = INFINITY;

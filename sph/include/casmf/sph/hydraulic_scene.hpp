@@ -1,0 +1,70 @@
+// Scene keys of the "hydraulic" physics (pore water, design/sph-thm.md section 3), read from the
+// scene's "hydraulic" object by read_hydraulic (docs/sph-scenes.md, "Hydraulic physics").
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "casmf/relations/permeability.hpp"
+
+namespace casmf {
+class JsonReader;
+}
+
+namespace casmf::sph {
+
+struct Scene;
+
+struct HydraulicMaterial {
+  double k_unfrozen = 0.0;  // hydraulic conductivity, m/s (constant per state)
+  double k_frozen = 0.0;
+  std::optional<Permeability> relation;  // libcasmf's k(Sr, e), from the material file
+  double void_ratio = 0.0;               // e = n / (1 - n), for the relation
+};
+
+struct HydraulicBoundary {
+  enum class Type { impermeable, drained };
+  std::string boundary;  // name of a scene boundary (a mirrored face)
+  Type type = Type::impermeable;
+  double pl = 0.0;  // drained: prescribed pore pressure, Pa
+};
+
+struct HydraulicReferenceSpec {
+  std::string type;        // freezing_column_fv
+  int cells = 400;         // finite-volume cells over the column
+  double scale_T_K = 1.0;  // error scales
+  double scale_pl_Pa = 1e4;
+  double dt_s = 0.0;  // reference step; 0: end / 20000
+};
+
+struct HydraulicSpec {
+  std::string integrator = "tpi";  // tpi | explicit
+  double alpha = 0.5;              // TPI extrapolation factor
+  int sweeps = 1;                  // TPI relaxation sweeps per step (rigid scenes)
+  double Kl = 0.0;                 // water bulk modulus, Pa; 0: incompressible (TPI only)
+  double g = 9.81;                 // m/s^2
+  double rho_l = 1000.0;           // kg/m^3 (gamma_w = rho_l g)
+  double Cs_u = 4e-6;              // eq. 70 storage added when pl < 0, 1/Pa
+  bool negative_pressure_stabilisation = true;
+  double dT_tol = 0.0;                       // frozen when T < Tf - dT_tol, K
+  bool thaw_front_impermeable = false;       // T-e
+  int shepard_every = 0;                     // Shepard filter of pl every m steps (0: never)
+  double cfl = 0.1;                          // explicit hydraulic step factor
+  double dt_max = 0.0;                       // cap on the coupled step, s (0: none)
+  std::vector<HydraulicMaterial> materials;  // parallel to Scene::materials
+  std::vector<HydraulicBoundary> boundaries;
+  bool ponding = false;
+  std::string ponding_boundary;
+  double ponding_head = -0.1;  // m
+  // initial pore pressure: hydrostatic below a water table, or uniform
+  bool water_table = false;
+  double water_table_y = 0.0;  // m
+  double pl0 = 0.0;            // Pa (uniform, or above the table)
+  std::optional<HydraulicReferenceSpec> reference;
+  double gamma_w() const { return rho_l * g; }
+};
+
+// Reads r["hydraulic"] into s.hydraulic (materials and boundaries must have been read).
+void read_hydraulic(const JsonReader& r, Scene& s);
+
+}  // namespace casmf::sph

@@ -1,0 +1,165 @@
+// The scene's "hydraulic" object (docs/sph-scenes.md, "Hydraulic physics").
+#include <cmath>
+#include <filesystem>
+
+#include "casmf/io/json_reader.hpp"
+#include "casmf/io/material.hpp"
+#include "casmf/sph/scene.hpp"
+
+namespace casmf::sph {
+
+void read_hydraulic(const JsonReader& root, Scene& s) {
+  if (!root.has("hydraulic"))
+    root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
+  const JsonReader r = root.object("hydraulic");
+  r.only({"integrator", "alpha", "sweeps", "Kl_Pa", "g_m_s2", "rho_l_kg_m3", "Cs_u_1_Pa",
+          "negative_pressure_stabilisation", "dT_tol_K", "thaw_front_impermeable", "shepard_every",
+          "cfl", "dt_max_s", "materials", "boundaries", "ponding", "initial", "reference"});
+  HydraulicSpec h;
+  h.integrator = r.string("integrator", "\"tpi\" or \"explicit\"", "tpi");
+  if (h.integrator != "tpi" && h.integrator != "explicit")
+    r.fail("integrator", "expected \"tpi\" or \"explicit\", got \"" + h.integrator + "\"");
+  h.alpha = r.number("alpha", "the TPI factor alpha (-)", 0.5);
+  if (!(h.alpha >= 0.0 && h.alpha <= 1.0)) r.fail("alpha", "expected 0 <= alpha <= 1 (-)");
+  h.sweeps = r.integer("sweeps", "TPI sweeps per step (>= 1)", 1);
+  if (h.sweeps < 1) r.fail("sweeps", "expected at least 1 sweep per step");
+  h.Kl = r.number("Kl_Pa", "the water bulk modulus (Pa); omit for incompressible water", 0.0);
+  if (r.has("Kl_Pa") && !(h.Kl > 0.0)) r.fail("Kl_Pa", "expected Kl > 0 (Pa)");
+  if (h.integrator == "explicit" && !(h.Kl > 0.0))
+    r.fail("Kl_Pa", "missing: the explicit integrator needs a water bulk modulus (Pa)");
+  h.g = r.number("g_m_s2", "the gravity (m/s^2)", 9.81);
+  if (!(h.g >= 0.0)) r.fail("g_m_s2", "expected g >= 0 (m/s^2)");
+  h.rho_l = r.number("rho_l_kg_m3", "the water density (kg/m^3)", 1000.0);
+  if (!(h.rho_l > 0.0)) r.fail("rho_l_kg_m3", "expected rho_l > 0 (kg/m^3)");
+  h.Cs_u = r.number("Cs_u_1_Pa", "the negative-pressure storage Cs_u (1/Pa)", 4e-6);
+  if (!(h.Cs_u >= 0.0)) r.fail("Cs_u_1_Pa", "expected Cs_u >= 0 (1/Pa)");
+  h.negative_pressure_stabilisation = r.boolean("negative_pressure_stabilisation", true);
+  h.dT_tol = r.number("dT_tol_K", "the frozen-state tolerance dT_tol (K)", 0.0);
+  if (!(h.dT_tol >= 0.0)) r.fail("dT_tol_K", "expected dT_tol >= 0 (K)");
+  h.thaw_front_impermeable = r.boolean("thaw_front_impermeable", false);
+  h.shepard_every = r.integer("shepard_every", "steps between Shepard filters (0: never)", 0);
+  if (h.shepard_every < 0) r.fail("shepard_every", "expected >= 0 steps");
+  h.cfl = r.number("cfl", "the explicit hydraulic step factor (-)", s.cfl);
+  if (!(h.cfl > 0.0 && h.cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");
+  h.dt_max = r.number("dt_max_s", "the largest coupled step (s)", 0.0);
+  if (!(h.dt_max >= 0.0)) r.fail("dt_max_s", "expected dt_max >= 0 (s)");
+
+  // materials: one entry per scene material
+  if (!r.has("materials")) r.fail("materials", "missing: expected permeabilities per material");
+  const JsonReader m = r.object("materials");
+  for (const auto& [name, v] : m.json().items()) {
+    (void)v;
+    bool known = false;
+    for (const HeatMaterial& hm : s.materials) known = known || hm.name == name;
+    if (!known) m.fail(name, "unknown material \"" + name + "\"");
+  }
+  for (const HeatMaterial& hm : s.materials) {
+    if (!m.has(hm.name)) m.fail(hm.name, "missing: expected the permeability of this material");
+    if (!hm.mixture)
+      m.fail(hm.name, "hydraulic materials need a porosity (a mixture material, not rho_c_J_m3K)");
+    const JsonReader e = m.object(hm.name);
+    e.only({"k_m_s", "k_frozen_m_s", "permeability"});
+    HydraulicMaterial hmat;
+    const std::string src =
+        e.string("permeability", "\"constant\" or \"material_file\"", "constant");
+    if (src == "material_file") {
+      if (e.has("k_m_s") || e.has("k_frozen_m_s"))
+        e.fail("k_m_s", "not allowed with \"permeability\": \"material_file\"");
+      if (hm.file.empty())
+        e.fail("permeability", "\"material_file\" needs a material given by \"file\"");
+      const Material mat = load_material(hm.file);
+      if (!mat.permeability)
+        e.fail("permeability", "the material file " + hm.file + " has no hydraulic permeability");
+      hmat.relation = *mat.permeability;
+      hmat.void_ratio = hm.porosity / (1.0 - hm.porosity);
+    } else if (src == "constant") {
+      if (!e.has("k_m_s")) e.fail("k_m_s", "missing: expected the hydraulic conductivity (m/s)");
+      hmat.k_unfrozen = e.positive("k_m_s", "the hydraulic conductivity (m/s)");
+      hmat.k_frozen = e.has("k_frozen_m_s")
+                          ? e.number("k_frozen_m_s", "the frozen hydraulic conductivity (m/s)")
+                          : hmat.k_unfrozen;
+      if (!(hmat.k_frozen >= 0.0)) e.fail("k_frozen_m_s", "expected k >= 0 (m/s)");
+    } else {
+      e.fail("permeability", "expected \"constant\" or \"material_file\", got \"" + src + "\"");
+    }
+    h.materials.push_back(hmat);
+  }
+
+  auto boundary_named = [&](const JsonReader& b, const std::string& key) {
+    const std::string n = b.string(key, "the name of a scene boundary");
+    for (const BoundarySpec& bs : s.boundaries)
+      if (bs.name == n) return n;
+    b.fail(key, "unknown boundary \"" + n + "\"");
+    return n;
+  };
+  for (const BoundarySpec& bs : s.boundaries)
+    if (bs.type == BoundarySpec::Type::temperature && bs.dummy_layers)
+      r.fail("boundaries", "boundary \"" + bs.name +
+                               "\" uses dummy layers; hydraulic scenes need mirrored faces");
+  if (r.has("boundaries")) {
+    const auto& arr = r.json().at("boundaries");
+    if (!arr.is_array()) r.fail("boundaries", "expected a list of hydraulic boundaries");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const JsonReader b(arr[i], r.file(), r.key("boundaries[" + std::to_string(i) + "]"));
+      b.only({"boundary", "type", "pl_Pa"});
+      HydraulicBoundary hb;
+      if (!b.has("boundary")) b.fail("boundary", "missing: expected a scene boundary name");
+      hb.boundary = boundary_named(b, "boundary");
+      for (const HydraulicBoundary& o : h.boundaries)
+        if (o.boundary == hb.boundary)
+          b.fail("boundary", "duplicate boundary \"" + o.boundary + "\"");
+      const std::string t = b.string("type", "\"drained\" or \"impermeable\"");
+      if (t == "drained") {
+        hb.type = HydraulicBoundary::Type::drained;
+        if (!b.has("pl_Pa")) b.fail("pl_Pa", "missing: expected the drained pore pressure (Pa)");
+        hb.pl = b.number("pl_Pa", "the drained pore pressure (Pa)");
+      } else if (t == "impermeable") {
+        if (b.has("pl_Pa")) b.fail("pl_Pa", "not allowed on an impermeable boundary");
+      } else {
+        b.fail("type", "expected \"drained\" or \"impermeable\", got \"" + t + "\"");
+      }
+      h.boundaries.push_back(hb);
+    }
+  }
+  if (r.has("ponding")) {
+    const JsonReader p = r.object("ponding");
+    p.only({"boundary", "head_m"});
+    h.ponding = true;
+    if (!p.has("boundary")) p.fail("boundary", "missing: expected a scene boundary name");
+    h.ponding_boundary = boundary_named(p, "boundary");
+    h.ponding_head = p.number("head_m", "the ponding pressure head (m)", -0.1);
+  }
+  if (r.has("initial")) {
+    const JsonReader in = r.object("initial");
+    in.only({"water_table_m", "pl_Pa"});
+    h.water_table = in.has("water_table_m");
+    if (h.water_table) h.water_table_y = in.number("water_table_m", "the water-table height y (m)");
+    h.pl0 = in.number("pl_Pa", "the uniform pore pressure (Pa)", 0.0);
+  }
+  if (r.has("reference")) {
+    const JsonReader f = r.object("reference");
+    f.only({"type", "cells", "scale_T_K", "scale_pl_Pa", "dt_s"});
+    HydraulicReferenceSpec ref;
+    ref.type = f.string("type", "\"freezing_column_fv\"");
+    if (ref.type != "freezing_column_fv")
+      f.fail("type", "expected \"freezing_column_fv\", got \"" + ref.type + "\"");
+    ref.cells = f.integer("cells", "the finite-volume cells (>= 10)", 400);
+    if (ref.cells < 10) f.fail("cells", "expected at least 10 cells");
+    ref.scale_T_K = f.number("scale_T_K", "the temperature error scale (K)", 1.0);
+    ref.scale_pl_Pa = f.number("scale_pl_Pa", "the pore-pressure error scale (Pa)", 1e4);
+    if (!(ref.scale_T_K > 0.0 && ref.scale_pl_Pa > 0.0))
+      f.fail("scale_T_K", "expected error scales > 0");
+    ref.dt_s = f.number("dt_s", "the reference time step (s)", 0.0);
+    if (s.materials.size() != 1 || !s.materials[0].has_curve)
+      f.fail("type", "freezing_column_fv needs one mixture material with a freezing curve");
+    h.reference = ref;
+  }
+  if (s.integrator != "explicit" || s.enthalpy_form || s.scheme != "euler")
+    r.fail("integrator",
+           "rigid thermal-hydraulic scenes advance heat by explicit Euler in the apparent-"
+           "capacity form (time.integrator \"explicit\", scheme \"euler\", latent_heat "
+           "\"apparent\")");
+  s.hydraulic = h;
+}
+
+}  // namespace casmf::sph

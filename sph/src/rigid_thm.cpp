@@ -1,0 +1,128 @@
+// Rigid thermal-hydraulic scenes: the hydraulic kernel's boundary maps, and the coupled time
+// loop (explicit Euler heat in the apparent-capacity form, then one pore-water update).
+#include <algorithm>
+#include <cmath>
+
+#include "integrators.hpp"
+
+namespace casmf::sph {
+
+namespace {
+bool beyond(const BodySpec& b, Side side, double x, double y) {
+  switch (side) {
+    case Side::x_min:
+      return x < b.box[0];
+    case Side::x_max:
+      return x > b.box[2];
+    case Side::y_min:
+      return y < b.box[1];
+    case Side::y_max:
+      return y > b.box[3];
+  }
+  return false;
+}
+double distance_to_face(const BodySpec& b, Side side, double x, double y) {
+  switch (side) {
+    case Side::x_min:
+      return x - b.box[0];
+    case Side::x_max:
+      return b.box[2] - x;
+    case Side::y_min:
+      return y - b.box[1];
+    case Side::y_max:
+      return b.box[3] - y;
+  }
+  return INFINITY;
+}
+const BoundarySpec& boundary(const Scene& s, const std::string& name) {
+  for (const BoundarySpec& b : s.boundaries)
+    if (b.name == name) return b;
+  return s.boundaries.front();  // names were validated by the scene reader
+}
+}  // namespace
+
+void build_hydraulic(Model& m) {
+  const Scene& s = m.scene;
+  const HydraulicSpec& hs = *s.hydraulic;
+  Particles<2>& P = m.P();
+  const std::size_t N = P.size();
+  std::vector<std::uint8_t> mode(N, 0), ponding(P.n_real, 0);
+  std::vector<double> drained(N, 0.0);
+  for (std::size_t i = P.n_real; i < N; ++i) {
+    mode[i] = 1;  // impermeable: head copy
+    for (const HydraulicBoundary& hb : hs.boundaries) {
+      if (hb.type != HydraulicBoundary::Type::drained) continue;
+      const BoundarySpec& bs = boundary(s, hb.boundary);
+      if (beyond(s.bodies[bs.body], bs.side, P.x[0][i], P.x[1][i])) {
+        mode[i] = 2;
+        drained[i] = hb.pl;
+      }
+    }
+  }
+  if (hs.ponding) {
+    const BoundarySpec& bs = boundary(s, hs.ponding_boundary);
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (distance_to_face(s.bodies[bs.body], bs.side, P.x[0][i], P.x[1][i]) < s.dx) ponding[i] = 1;
+  }
+  m.hydro = std::make_unique<HydraulicKernel>(P, m.nbr, m.geom, m.kernel, s.materials,
+                                              *m.scene.hydraulic, mode, drained, ponding);
+  m.hydro->update_state(P.T, m.heat->Sr);
+}
+
+void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on_event,
+                   const ProgressFn& progress, RunResult& res) {
+  auto& P = m.P();
+  HeatKernel<2>& H = *m.heat;
+  HydraulicKernel& W = *m.hydro;
+  const HydraulicSpec& hs = *m.scene.hydraulic;
+  const std::size_t n = P.n_real;
+  const bool tpi = hs.integrator == "tpi";
+  std::vector<double> r, Sr_old;
+  std::vector<std::uint8_t> frozen_old;
+  double t = 0.0;
+  std::size_t k = 0;
+  H.properties();
+  W.update_state(P.T, H.Sr);
+  W.mass0 = W.water_mass(H.Sr);
+  while (k < times.size()) {
+    H.rate(r);
+    ++res.rhs_evals;
+    const StepLimits L = step_limits(m);
+    double dt = L.dt;
+    if (std::isfinite(L.max_dT_K)) {
+      double rmax = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / H.C_app[i]);
+      if (rmax > 0.0) dt = std::min(dt, L.max_dT_K / rmax);
+    }
+    if (!tpi) dt = std::min(dt, W.explicit_limit(m.h));
+    if (hs.dt_max > 0.0) dt = std::min(dt, hs.dt_max);
+    bool land = false;
+    if (t + dt >= times[k] - 1e-12 * times[k]) {
+      dt = times[k] - t;
+      land = true;
+    }
+    Sr_old = H.Sr;
+    frozen_old = W.frozen;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!P.fixed_T[i]) P.T[i] += dt * r[i] / H.C_app[i];
+    H.properties();
+    W.update_state(P.T, H.Sr);
+    W.set_phase_change(Sr_old, H.Sr, frozen_old, dt);
+    if (tpi)
+      W.tpi_step(dt);
+    else
+      W.explicit_step(dt);
+    ++res.steps;
+    if (hs.shepard_every > 0 && res.steps % hs.shepard_every == 0) W.shepard();
+    t = land ? times[k] : t + dt;
+    while (k < times.size() && t >= times[k] * (1.0 - 1e-14)) {
+      on_event(k, times[k]);
+      ++k;
+    }
+    progress(t, res.steps);
+  }
+  res.sim_time = t;
+}
+
+}  // namespace casmf::sph
