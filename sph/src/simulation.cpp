@@ -13,6 +13,7 @@
 
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
+#include "casmf/sph/hydraulic_reference.hpp"
 #include "integrators.hpp"
 #include "outputs.hpp"
 
@@ -237,12 +238,14 @@ RunResult run(Model& m, const RunOptions& o) {
     std::vector<double> T;
   };
   std::vector<Kept> kept;
+  HydraulicComparison hcmp;
   const auto t0 = Clock::now();
   auto last_progress = t0;
   auto on_event = [&](std::size_t k, double t) {
     const int f = ev.flags[k];
     if (f & 1) {
       out.profiles(t);
+      if (m.hydro) hcmp.record(m, t);
       // profile temperatures are kept; errors are computed after the timed loop
       const auto vals = out.field_values();
       for (std::size_t p = 0; p < s.profiles.size() && s.reference; ++p) {
@@ -363,13 +366,15 @@ RunResult run(Model& m, const RunOptions& o) {
                       {"max_e_2", res.max_e_2}};
   }
   if (m.hydro) {
-    const double M1 = m.hydro->water_mass(m.heat->Sr), Min = m.hydro->inflow_volume * s.materials[0].props.rho_l;
+    const double M1 = m.hydro->water_mass(m.heat->Sr),
+                 Min = m.hydro->inflow_volume * s.materials[0].props.rho_l;
     j["hydraulic"] = {{"integrator", s.hydraulic->integrator},
                       {"sweeps", m.hydro->sweeps_done},
                       {"water_mass_initial_kg_per_m", m.hydro->mass0},
                       {"water_mass_final_kg_per_m", M1},
                       {"inflow_kg_per_m", Min},
-                      {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min}};
+                      {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
+                      {"reference_errors", hcmp.finish(m)}};
   }
   j["provenance"] = prov.finish();
   res.summary = j;
