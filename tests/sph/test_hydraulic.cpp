@@ -1,0 +1,161 @@
+// Pore water in rigid scenes: hydrostatic rest, TPI stability (alpha 0.5 vs 0.8), the water
+// mass balance and the coarse freezing column against the 1D finite-volume reference, threads,
+// and the validation of hydraulic scene keys.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "casmf/io/input_error.hpp"
+#include "casmf/io/json_reader.hpp"
+#include "casmf/sph/simulation.hpp"
+
+using namespace casmf::sph;
+using nlohmann::json;
+
+namespace {
+
+const std::string kFile = std::string(CASMF_DATA_DIR) + "/scenes/freezing_column.json";
+
+json column() {
+  std::ifstream f(kFile);
+  return json::parse(f);
+}
+
+std::unique_ptr<Model> model(const json& j, double dx) {
+  SceneOverrides o;
+  o.vtu = false;
+  o.dx = dx;
+  return build_model(scene_from_json(j, kFile, o));
+}
+
+RunResult run_quiet(Model& m) {
+  RunOptions ro;
+  ro.progress = false;
+  return run(m, ro);
+}
+
+// Largest |pl - gamma_w (H - y)| over the real particles, relative to gamma_w H.
+double hydrostatic_error(const Model& m) {
+  const double gw = m.scene.hydraulic->gamma_w(), H = 2.0;
+  double e = 0.0;
+  for (std::size_t i = 0; i < m.P().n_real; ++i)
+    e = std::max(e, std::abs(m.hydro->pl[i] - gw * (H - m.P().x[1][i])));
+  return e / (gw * H);
+}
+
+json unfrozen_column() {
+  json j = column();
+  j["boundaries"][0]["T_C"] = 1.0;  // no freezing
+  j["time"]["end_s"] = 72000.0;
+  j["time"]["output_times_s"] = {72000.0};
+  j["hydraulic"].erase("reference");
+  return j;
+}
+
+}  // namespace
+
+TEST(Hydraulic, HydrostaticColumnStaysHydrostaticTpiAndExplicit) {
+  for (const char* integ : {"tpi", "explicit"}) {
+    json j = unfrozen_column();
+    j["hydraulic"]["integrator"] = integ;
+    j["hydraulic"]["Kl_Pa"] = 1e5;  // explicit steps of about 1e4 s at dx = 0.04 m
+    auto m = model(j, 0.04);
+    run_quiet(*m);
+    EXPECT_LT(hydrostatic_error(*m), 0.01) << integ;
+  }
+}
+
+TEST(Hydraulic, TpiAlpha05ConvergesAlpha08Diverges) {
+  // incompressible water relaxing from pl = 0 to the hydrostatic field (a diffusion problem
+  // with no storage: the TPI sweep is the only dynamics)
+  auto relax = [](double alpha) {
+    json j = unfrozen_column();
+    j["hydraulic"].erase("Kl_Pa");
+    j["hydraulic"]["sweeps"] = 1;
+    j["hydraulic"]["alpha"] = alpha;
+    j["hydraulic"]["negative_pressure_stabilisation"] = false;
+    j["hydraulic"]["initial"] = {{"pl_Pa", 0.0}};
+    j["hydraulic"]["dt_max_s"] = 10.0;  // 7200 sweeps over 20 h
+    auto m = model(j, 0.04);
+    run_quiet(*m);
+    return hydrostatic_error(*m);
+  };
+  const double e05 = relax(0.5), e08 = relax(0.8);
+  EXPECT_LT(e05, 0.01);
+  EXPECT_TRUE(!(e08 < 1e3)) << e08;  // diverged (or nan)
+}
+
+TEST(Hydraulic, CoarseFreezingColumnMatchesFvAndConservesWater) {
+  json j = column();
+  j["time"]["end_s"] = 144000.0;
+  j["time"]["output_times_s"] = {72000.0, 144000.0};
+  auto m = model(j, 0.04);
+  const RunResult r = run_quiet(*m);
+  const json& h = r.summary["hydraulic"];
+  ASSERT_EQ(h["reference_errors"].size(), 2u);
+  for (const json& e : h["reference_errors"]) {
+    EXPECT_LT(e["T_max_abs_K"].get<double>(), 0.25) << e.dump();
+    EXPECT_LT(e["Si_max_abs"].get<double>(), 0.08) << e.dump();
+    EXPECT_LT(e["pl_max_abs_Pa"].get<double>(), 2000.0) << e.dump();
+  }
+  const double dM =
+      h["water_mass_final_kg_per_m"].get<double>() - h["water_mass_initial_kg_per_m"].get<double>();
+  const double in = h["inflow_kg_per_m"].get<double>();
+  EXPECT_LT(dM, 0.0);  // ice expansion expels water through the drained bottom
+  EXPECT_LT(std::abs(dM - in), 0.10 * std::abs(dM)) << dM << " " << in;
+}
+
+TEST(Hydraulic, ThreadsDoNotChangeResults) {
+  const auto saved = parallel_threshold;
+  parallel_threshold = 0;
+  std::vector<std::vector<double>> pl;
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    json j = column();
+    j["time"]["end_s"] = 20000.0;
+    j["time"]["output_times_s"] = {20000.0};
+    j["hydraulic"].erase("reference");
+    auto m = model(j, 0.04);
+    run_quiet(*m);
+    pl.push_back(m->hydro->pl);
+  }
+  parallel_threshold = saved;
+  EXPECT_EQ(pl[0], pl[1]);
+}
+
+TEST(Hydraulic, BadKeysRejectedWithClearMessages) {
+  auto message = [](const std::function<void(json&)>& edit) {
+    json j = column();
+    edit(j);
+    try {
+      model(j, 0.04);
+    } catch (const casmf::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  auto has = [](const std::string& m, const std::string& s) {
+    return m.find(s) != std::string::npos;
+  };
+  std::string m = message([](json& j) { j["hydraulic"]["alpha"] = 1.5; });
+  EXPECT_TRUE(has(m, "hydraulic.alpha") && has(m, "0 <= alpha <= 1")) << m;
+  m = message([](json& j) { j["hydraulic"]["materials"] = json::object(); });
+  EXPECT_TRUE(has(m, "soil") && has(m, "permeability")) << m;
+  m = message([](json& j) { j["hydraulic"]["boundaries"][0]["boundary"] = "nowhere"; });
+  EXPECT_TRUE(has(m, "unknown boundary \"nowhere\"")) << m;
+  m = message([](json& j) { j["hydraulic"]["boundaries"][0].erase("pl_Pa"); });
+  EXPECT_TRUE(has(m, "pl_Pa") && has(m, "drained pore pressure")) << m;
+  m = message([](json& j) {
+    j["hydraulic"]["integrator"] = "explicit";
+    j["hydraulic"].erase("Kl_Pa");
+  });
+  EXPECT_TRUE(has(m, "Kl_Pa") && has(m, "bulk modulus")) << m;
+  m = message([](json& j) { j["hydraulic"]["kl"] = 1.0; });
+  EXPECT_TRUE(has(m, "kl")) << m;
+  m = message([](json& j) { j["physics"] = {"thermal"}; });
+  EXPECT_TRUE(has(m, "needs \"hydraulic\" in physics")) << m;
+  m = message([](json& j) { j.erase("hydraulic"); });
+  EXPECT_TRUE(has(m, "hydraulic object")) << m;
+}
