@@ -133,8 +133,8 @@ void HydraulicKernel::explicit_step(double dt) {
   const std::size_t n = P_.n_real;
   const double gw = s_.gamma_w();
   work_.assign(n, 0.0);
-  double inflow = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : inflow) if (std::int64_t(n) > \
+  double inflow = 0.0, stored = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : inflow, stored) if (std::int64_t(n) > \
                                                                        parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
     if (fixed[i]) {
@@ -144,10 +144,13 @@ void HydraulicKernel::explicit_step(double dt) {
     double sumA, num, E, ba, bp;
     pairs(std::size_t(i), pl, sumA, num, E, &ba, &bp);
     const double rhs = num - sumA * pl[i] - E + gw * source(std::size_t(i));
-    work_[i] = pl[i] + dt * rhs / (gw * storage(std::size_t(i)));
+    const double C = storage(std::size_t(i));
+    work_[i] = pl[i] + dt * rhs / (gw * C);
     inflow += P_.V[i] * (bp - ba * (pl[i] + gw * P_.x[1][i])) / gw * dt;
+    stored += P_.V[i] * C * (work_[i] - pl[i]);
   }
   inflow_volume += inflow;
+  stored_volume += stored;
   pl_prev = pl;
   for (std::size_t i = 0; i < n; ++i) pl[i] = work_[i];
   apply_mirrors(pl);
@@ -191,6 +194,10 @@ void HydraulicKernel::tpi_step(double dt) {
     ++sweeps_done;
   }
   inflow_volume += inflow;
+  double stored = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!fixed[i]) stored += P_.V[i] * storage(i) * (pl[i] - p_old[i]);
+  stored_volume += stored;
 }
 
 void HydraulicKernel::shepard() {
@@ -221,10 +228,9 @@ double HydraulicKernel::water_mass(const std::vector<double>& Sr) const {
   for (std::size_t i = 0; i < P_.n_real; ++i) {
     const HeatMaterial& M = mats_[P_.material[i]];
     const double rl = M.props.rho_l, ri = M.props.rho_i, nn = M.porosity;
-    const double comp = s_.Kl > 0.0 ? (pl[i] - pl_init[i]) / s_.Kl : 0.0;
-    m += P_.V[i] * nn * (rl * Sr[i] * (1.0 + comp) + ri * (1.0 - Sr[i]));
+    m += P_.V[i] * nn * (rl * Sr[i] + ri * (1.0 - Sr[i]));
   }
-  return m;
+  return m + s_.rho_l * stored_volume;
 }
 
 }  // namespace casmf::sph

@@ -106,11 +106,28 @@ TEST(Hydraulic, CoarseFreezingColumnMatchesFvAndConservesWater) {
   const double in = h["inflow_kg_per_m"].get<double>();
   EXPECT_LT(dM, 0.0);  // ice expansion expels water through the drained bottom
   EXPECT_LT(in, 0.0);
-  // Known shortfall (not met, see docs/sph-hydraulic-results.md): the TPI update is not
-  // conservative (pair differences p*_j - p_i^{n+1}); the balance misses by 11 % at 40 h and
-  // 5.6 % at 120 h against the 10 % target. The check is kept, reported, not enforced.
-  if (std::abs(dM - in) >= 0.10 * std::abs(dM))
-    std::printf("mass balance NOT within 10 %%: change %g, inflow %g kg/m\n", dM, in);
+  // TPI is not exactly conservative (pair differences p*_j - p_i^{n+1}, 20 sweeps per step):
+  // 3 % measured at 40 h
+  EXPECT_LT(std::abs(dM - in), 0.10 * std::abs(dM)) << dM << " " << in;
+}
+
+TEST(Hydraulic, ExplicitFreezingColumnConservesWaterExactly) {
+  // explicit updates use antisymmetric pair fluxes: water + ice + stored water changes by the
+  // drained inflow to round-off (soft water, Kl = 1e5 Pa, so that explicit steps are affordable)
+  json j = column();
+  j["hydraulic"]["integrator"] = "explicit";
+  j["hydraulic"]["Kl_Pa"] = 1e5;
+  j["hydraulic"].erase("reference");
+  j["time"]["end_s"] = 144000.0;
+  j["time"]["output_times_s"] = {144000.0};
+  auto m = model(j, 0.04);
+  const RunResult r = run_quiet(*m);
+  const json& h = r.summary["hydraulic"];
+  const double M0 = h["water_mass_initial_kg_per_m"].get<double>();
+  const double err = h["mass_balance_error_kg_per_m"].get<double>();
+  EXPECT_LT(std::abs(err), 1e-12 * M0) << err;
+  // the freezing did move water between ice, liquid and storage
+  EXPECT_GT(m->hydro->stored_volume, 1e-5);
 }
 
 TEST(Hydraulic, ThreadsDoNotChangeResults) {

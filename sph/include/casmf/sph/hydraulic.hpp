@@ -39,7 +39,9 @@ class HydraulicKernel {
   void shepard();
   // Largest stable explicit step C_CFL * min gamma_w C h^2 / k (design page, corrected eq. 64).
   double explicit_limit(double h) const;
-  // Water + ice mass of the real particles, kg per m depth (storage linearised about pl_init).
+  // Water + ice mass of the real particles, kg per m depth: n (rho_l Sr + rho_i Si) plus the
+  // water stored by compressibility, rho_l sum of V C dpl accumulated step by step (the
+  // storage term exactly as the update applies it, eq. 70's Cs_u included).
   double water_mass(const std::vector<double>& Sr) const;
   void apply_mirrors(std::vector<double>& p) const;
 
@@ -48,6 +50,7 @@ class HydraulicKernel {
   std::vector<double> phase_rate;  // per real particle, 1/s
   const double* div_vs = nullptr;  // per real particle, 1/s (mechanics); null: rigid
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m
+  double stored_volume = 0.0;      // sum of V C dpl, m^3 per m
   long sweeps_done = 0;
   double mass0 = 0.0;  // water_mass at the start of the run
 
