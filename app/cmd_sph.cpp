@@ -331,6 +331,26 @@ std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
     add("neumann_freezing front", worst, 0.01, r.wall_s, "front position error (m), all times");
     add("neumann_freezing profile", r.max_e_inf, 0.025, 0.0, "e_inf over 12 K, all times");
   }
+  {
+    // paper 5.3 against the 1D finite-volume reference (quick: the first 40 h)
+    sph::SceneOverrides o;
+    if (quick) o.end_s = 144000.0;
+    const auto r = run_case("freezing_column", out_dir, o);
+    const auto& h = r.summary["hydraulic"];
+    double eT = 0.0, eS = 0.0, eP = 0.0;
+    for (const auto& e : h["reference_errors"]) {
+      eT = std::max(eT, e["T_max_abs_K"].get<double>());
+      eS = std::max(eS, e["Si_max_abs"].get<double>());
+      eP = std::max(eP, e["pl_max_abs_Pa"].get<double>());
+    }
+    const double dM = h["water_mass_final_kg_per_m"].get<double>() -
+                      h["water_mass_initial_kg_per_m"].get<double>();
+    add("freezing_column T", eT, 0.1, r.wall_s, "max |T - T_FV| (K), all output times");
+    add("freezing_column Si", eS, 0.05, 0.0, "max |Si - Si_FV|, all output times");
+    add("freezing_column pl", eP, 1500.0, 0.0, "max |pl - pl_FV| (Pa), all output times");
+    add("freezing_column mass", std::abs(h["mass_balance_error_kg_per_m"].get<double>() / dM), 0.1,
+        0.0, "|water mass change - drained inflow| / |change| (TPI)");
+  }
   return rows;
 }
 
