@@ -1,6 +1,7 @@
 // Rigid thermal-hydraulic scenes: the hydraulic kernel's boundary maps, and the coupled time
 // loop (explicit Euler heat in the apparent-capacity form, then one pore-water update).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "integrators.hpp"
@@ -109,10 +110,12 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
     H.properties();
     W.update_state(P.T, H.Sr);
     W.set_phase_change(Sr_old, H.Sr, frozen_old, dt);
+    const auto w0 = std::chrono::steady_clock::now();
     if (tpi)
       W.tpi_step(dt);
     else
       W.explicit_step(dt);
+    W.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     ++res.steps;
     if (hs.shepard_every > 0 && res.steps % hs.shepard_every == 0) W.shepard();
     t = land ? times[k] : t + dt;

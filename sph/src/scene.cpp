@@ -440,8 +440,10 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     if (s.vtu_interval_s < 0.0) t.fail("vtu_interval_s", "expected >= 0 (s)");
   }
 
-  if (hydraulic) read_hydraulic(r, s);
-  else if (r.has("hydraulic")) r.fail("hydraulic", "needs \"hydraulic\" in physics");
+  if (hydraulic)
+    read_hydraulic(r, s);
+  else if (r.has("hydraulic"))
+    r.fail("hydraulic", "needs \"hydraulic\" in physics");
 
   // outputs
   if (r.has("outputs")) {

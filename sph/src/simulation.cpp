@@ -368,13 +368,17 @@ RunResult run(Model& m, const RunOptions& o) {
   if (m.hydro) {
     const double M1 = m.hydro->water_mass(m.heat->Sr),
                  Min = m.hydro->inflow_volume * s.materials[0].props.rho_l;
-    j["hydraulic"] = {{"integrator", s.hydraulic->integrator},
-                      {"sweeps", m.hydro->sweeps_done},
-                      {"water_mass_initial_kg_per_m", m.hydro->mass0},
-                      {"water_mass_final_kg_per_m", M1},
-                      {"inflow_kg_per_m", Min},
-                      {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
-                      {"reference_errors", hcmp.finish(m)}};
+    j["hydraulic"] = {
+        {"integrator", s.hydraulic->integrator},
+        {"sweeps", m.hydro->sweeps_done},
+        {"kernel_wall_s", m.hydro->wall_s},
+        {"particle_sweeps_per_second",
+         m.hydro->wall_s > 0 ? double(m.hydro->sweeps_done) * m.P().n_real / m.hydro->wall_s : 0.0},
+        {"water_mass_initial_kg_per_m", m.hydro->mass0},
+        {"water_mass_final_kg_per_m", M1},
+        {"inflow_kg_per_m", Min},
+        {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
+        {"reference_errors", hcmp.finish(m)}};
   }
   j["provenance"] = prov.finish();
   res.summary = j;

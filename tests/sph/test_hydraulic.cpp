@@ -182,3 +182,57 @@ TEST(Hydraulic, BadKeysRejectedWithClearMessages) {
   m = message([](json& j) { j.erase("hydraulic"); });
   EXPECT_TRUE(has(m, "hydraulic object")) << m;
 }
+
+TEST(Hydraulic, ShepardFilterKeepsHydrostaticColumn) {
+  json j = unfrozen_column();
+  j["hydraulic"]["shepard_every"] = 1;
+  auto m = model(j, 0.04);
+  run_quiet(*m);
+  EXPECT_LT(hydrostatic_error(*m), 0.01);
+}
+
+TEST(Hydraulic, PondingHeadOnThawedSurfaceOnly) {
+  json j = unfrozen_column();
+  j["hydraulic"]["ponding"] = {{"boundary", "top"}, {"head_m", -0.1}};
+  auto m = model(j, 0.04);
+  run_quiet(*m);
+  const double gw = m->scene.hydraulic->gamma_w();
+  int n_top = 0;
+  for (std::size_t i = 0; i < m->P().n_real; ++i)
+    if (m->P().x[1][i] > 2.0 - 0.04) {
+      ++n_top;
+      EXPECT_EQ(m->hydro->fixed[i], 1);
+      EXPECT_DOUBLE_EQ(m->hydro->pl[i], -0.1 * gw);
+    }
+  EXPECT_EQ(n_top, 5);
+  // a frozen surface does not pond
+  json f = column();
+  f.erase("reference");
+  f["hydraulic"].erase("reference");
+  f["hydraulic"]["ponding"] = {{"boundary", "top"}, {"head_m", -0.1}};
+  f["time"]["end_s"] = 20000.0;
+  f["time"]["output_times_s"] = {20000.0};
+  auto mf = model(f, 0.04);
+  run_quiet(*mf);
+  for (std::size_t i = 0; i < mf->P().n_real; ++i)
+    if (mf->P().x[1][i] > 2.0 - 0.04) {
+      EXPECT_EQ(mf->hydro->frozen[i], 1);
+      EXPECT_EQ(mf->hydro->fixed[i], 0);
+    }
+}
+
+TEST(Hydraulic, ImpermeableThawFrontSealsTheFrozenZone) {
+  auto inflow = [](bool sealed) {
+    json j = column();
+    j["hydraulic"].erase("reference");
+    j["hydraulic"]["thaw_front_impermeable"] = sealed;
+    j["time"]["end_s"] = 72000.0;
+    j["time"]["output_times_s"] = {72000.0};
+    auto m = model(j, 0.04);
+    const RunResult r = run_quiet(*m);
+    return r.summary["hydraulic"]["inflow_kg_per_m"].get<double>();
+  };
+  const double open = inflow(false), sealed = inflow(true);
+  EXPECT_LT(open, -0.1);  // kg/m expelled through the drained bottom
+  EXPECT_LT(std::abs(sealed), 1e-3 * std::abs(open)) << sealed << " " << open;
+}
