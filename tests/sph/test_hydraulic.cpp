@@ -10,6 +10,7 @@
 
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/json_reader.hpp"
+#include "casmf/io/material.hpp"
 #include "casmf/sph/simulation.hpp"
 
 using namespace casmf::sph;
@@ -235,4 +236,20 @@ TEST(Hydraulic, ImpermeableThawFrontSealsTheFrozenZone) {
   const double open = inflow(false), sealed = inflow(true);
   EXPECT_LT(open, -0.1);  // kg/m expelled through the drained bottom
   EXPECT_LT(std::abs(sealed), 1e-3 * std::abs(open)) << sealed << " " << open;
+}
+
+TEST(Hydraulic, PermeabilityFromTheMaterialFile) {
+  json j = unfrozen_column();
+  j["materials"]["soil"] = {{"file", "../params/table5_clay.json"}, {"porosity", 0.4}};
+  j["hydraulic"]["materials"]["soil"] = {{"permeability", "material_file"}};
+  auto m = model(j, 0.04);
+  const casmf::Material mat =
+      casmf::load_material(std::string(CASMF_DATA_DIR) + "/params/table5_clay.json");
+  ASSERT_TRUE(mat.permeability.has_value());
+  const double e = 0.4 / 0.6;
+  for (std::size_t i = 0; i < m->P().n_real; i += 7)
+    EXPECT_DOUBLE_EQ(m->hydro->k[i], mat.permeability->evaluate(m->heat->Sr[i], e).k);
+  // and the combination with constant values is rejected
+  j["hydraulic"]["materials"]["soil"]["k_m_s"] = 1e-8;
+  EXPECT_THROW(model(j, 0.04), casmf::InputError);
 }
