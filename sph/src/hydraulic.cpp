@@ -181,7 +181,9 @@ void HydraulicKernel::tpi_step(double dt) {
       double sumA, num, E, ba = 0.0, bp = 0.0;
       pairs(std::size_t(i), star_, sumA, num, E, last ? &ba : nullptr, &bp);
       const double c = gw * storage(std::size_t(i)) / dt;
-      const double base = sweeps == 1 ? star_[i] : p_old[i];
+      // storage about p^n (consistent); the printed eq. 76 uses p*_i, which scales the storage
+      // by (1 - alpha) (identical when C = 0, the paper's incompressible use)
+      const double base = s_.tpi_storage_pstar ? star_[i] : p_old[i];
       const double den = sumA + c;
       work_[i] = den > 0.0 ? (num - E + gw * source(std::size_t(i)) + c * base) / den : pl[i];
       // boundary flux with the pair difference of the update, phi*_j - phi_i^{n+1}

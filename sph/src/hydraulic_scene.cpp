@@ -12,9 +12,10 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (!root.has("hydraulic"))
     root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
   const JsonReader r = root.object("hydraulic");
-  r.only({"integrator", "alpha", "sweeps", "Kl_Pa", "g_m_s2", "rho_l_kg_m3", "Cs_u_1_Pa",
-          "negative_pressure_stabilisation", "dT_tol_K", "thaw_front_impermeable", "shepard_every",
-          "cfl", "dt_max_s", "materials", "boundaries", "ponding", "initial", "reference"});
+  r.only({"integrator", "alpha", "sweeps", "tpi_storage", "Kl_Pa", "g_m_s2", "rho_l_kg_m3",
+          "Cs_u_1_Pa", "negative_pressure_stabilisation", "dT_tol_K", "thaw_front_impermeable",
+          "shepard_every", "cfl", "dt_max_s", "materials", "boundaries", "ponding", "initial",
+          "reference"});
   HydraulicSpec h;
   h.integrator = r.string("integrator", "\"tpi\" or \"explicit\"", "tpi");
   if (h.integrator != "tpi" && h.integrator != "explicit")
@@ -23,6 +24,10 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (!(h.alpha >= 0.0 && h.alpha <= 1.0)) r.fail("alpha", "expected 0 <= alpha <= 1 (-)");
   h.sweeps = r.integer("sweeps", "TPI sweeps per step (>= 1)", 1);
   if (h.sweeps < 1) r.fail("sweeps", "expected at least 1 sweep per step");
+  const std::string ts = r.string("tpi_storage", "\"p_n\" or \"p_star\"", "p_n");
+  if (ts != "p_n" && ts != "p_star")
+    r.fail("tpi_storage", "expected \"p_n\" or \"p_star\", got \"" + ts + "\"");
+  h.tpi_storage_pstar = ts == "p_star";
   h.Kl = r.number("Kl_Pa", "the water bulk modulus (Pa); omit for incompressible water", 0.0);
   if (r.has("Kl_Pa") && !(h.Kl > 0.0)) r.fail("Kl_Pa", "expected Kl > 0 (Pa)");
   if (h.integrator == "explicit" && !(h.Kl > 0.0))

@@ -253,3 +253,51 @@ TEST(Hydraulic, PermeabilityFromTheMaterialFile) {
   j["hydraulic"]["materials"]["soil"]["k_m_s"] = 1e-8;
   EXPECT_THROW(model(j, 0.04), casmf::InputError);
 }
+
+TEST(Hydraulic, ExcessPressureDiffusionMatchesSeriesExplicitAndTpi) {
+  // unfrozen column, drained bottom, impermeable top, uniform initial excess p0 over the
+  // hydrostatic field: u = sum 4 p0 / (M pi) sin(M pi y / 2H) exp(-M^2 pi^2 c_v t / 4H^2),
+  // M = 2m + 1, c_v = k Kl / (gamma_w n); compared at T_v = c_v t / H^2 = 0.2
+  const double H = 2.0, p0 = 1e4, k = 1e-6, Kl = 1e5, n = 0.44, gw = 9810.0;
+  const double cv = k * Kl / (gw * n), t = 0.2 * H * H / cv;
+  auto error = [&](const char* integ, double dt_max, const char* storage, int sweeps = 1) {
+    json j = unfrozen_column();
+    j["hydraulic"]["integrator"] = integ;
+    j["hydraulic"]["sweeps"] = sweeps;
+    j["hydraulic"]["Kl_Pa"] = Kl;
+    j["hydraulic"]["tpi_storage"] = storage;
+    if (dt_max > 0) j["hydraulic"]["dt_max_s"] = dt_max;
+    j["hydraulic"]["materials"]["soil"]["k_m_s"] = k;
+    j["hydraulic"]["initial"] = {{"water_table_m", H}, {"pl_Pa", p0}};
+    j["time"]["end_s"] = t;
+    j["time"]["output_times_s"] = {t};
+    auto m = model(j, 0.04);
+    run_quiet(*m);
+    double e = 0.0;
+    for (std::size_t i = 0; i < m->P().n_real; ++i) {
+      const double y = m->P().x[1][i];
+      double u = 0.0;
+      for (int q = 0; q < 200; ++q) {
+        const double M = (2.0 * q + 1.0) * M_PI;
+        u += 4.0 * p0 / M * std::sin(M * y / (2.0 * H)) * std::exp(-M * M * cv * t / (4.0 * H * H));
+      }
+      e = std::max(e, std::abs(m->hydro->pl[i] - gw * (H - y) - u));
+    }
+    std::printf("%s dt_max %g storage %s: max |u - u_series| / p0 = %.3g\n", integ, dt_max, storage,
+                e / p0);
+    return e / p0;
+  };
+  // explicit (dt = 0.1 gamma_w C h^2 / k = 10 s): the 2 % consolidation target
+  EXPECT_LT(error("explicit", 0.0, "p_n"), 0.02);
+  // TPI with 20 sweeps per 100 s step (diffusion number ~1): within 2 % as well (9 % at the
+  // 530 s heat step)
+  EXPECT_LT(error("tpi", 100.0, "p_n", 20), 0.02);
+  // TPI, one sweep per step: a lagged first-order scheme (neighbours at p*), error about
+  // proportional to the step; 5 % at 5 s, at least 2.5 times smaller than at 20 s
+  const double e20 = error("tpi", 20.0, "p_n"), e5 = error("tpi", 5.0, "p_n");
+  EXPECT_LT(e5, 0.05);
+  EXPECT_GT(e20, 2.5 * e5);
+  // the printed eq. 76 storage (C p*_i / dt) scales the storage by (1 - alpha): it does not
+  // converge to the series as the step shrinks
+  EXPECT_GT(error("tpi", 5.0, "p_star"), 0.1);
+}

@@ -41,6 +41,7 @@ struct HydraulicSpec {
   std::string integrator = "tpi";  // tpi | explicit
   double alpha = 0.5;              // TPI extrapolation factor
   int sweeps = 1;                  // TPI relaxation sweeps per step (rigid scenes)
+  bool tpi_storage_pstar = false;  // true: the printed eq. 76 storage C p*_i / dt
   double Kl = 0.0;                 // water bulk modulus, Pa; 0: incompressible (TPI only)
   double g = 9.81;                 // m/s^2
   double rho_l = 1000.0;           // kg/m^3 (gamma_w = rho_l g)
