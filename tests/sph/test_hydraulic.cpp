@@ -85,6 +85,8 @@ TEST(Hydraulic, TpiAlpha05ConvergesAlpha08Diverges) {
     return hydrostatic_error(*m);
   };
   const double e05 = relax(0.5), e08 = relax(0.8);
+  std::printf("TPI relaxation, 7200 sweeps: alpha 0.5 error %.3g, alpha 0.8 error %.3g\n", e05,
+              e08);
   EXPECT_LT(e05, 0.01);
   EXPECT_TRUE(!(e08 < 1e3)) << e08;  // diverged (or nan)
 }
