@@ -13,6 +13,7 @@
 
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
+#include "casmf/sph/hydraulic_reference.hpp"
 #include "integrators.hpp"
 #include "outputs.hpp"
 
@@ -51,6 +52,7 @@ std::unique_ptr<Model> build_model(const Scene& s) {
   m->heat =
       std::make_unique<HeatKernel<2>>(P, m->nbr, m->geom, m->scene.materials, ho, m->built.sources);
   m->heat->properties();
+  if (s.hydraulic) build_hydraulic(*m);
   return m;
 }
 
@@ -236,12 +238,14 @@ RunResult run(Model& m, const RunOptions& o) {
     std::vector<double> T;
   };
   std::vector<Kept> kept;
+  HydraulicComparison hcmp;
   const auto t0 = Clock::now();
   auto last_progress = t0;
   auto on_event = [&](std::size_t k, double t) {
     const int f = ev.flags[k];
     if (f & 1) {
       out.profiles(t);
+      if (m.hydro) hcmp.record(m, t);
       // profile temperatures are kept; errors are computed after the timed loop
       const auto vals = out.field_values();
       for (std::size_t p = 0; p < s.profiles.size() && s.reference; ++p) {
@@ -270,7 +274,9 @@ RunResult run(Model& m, const RunOptions& o) {
                  s.name.c_str(), t, s.end_s, steps, double(steps) * m.P().n_real / el, eta);
   };
 
-  if (s.integrator == "cvode") {
+  if (s.hydraulic) {
+    run_rigid_thm(m, ev.times, on_event, progress, res);
+  } else if (s.integrator == "cvode") {
     run_cvode(m, ev.times, on_event, progress, res);
   } else {
     run_explicit(m, ev.times, on_event, progress, res);
@@ -358,6 +364,21 @@ RunResult run(Model& m, const RunOptions& o) {
                       {"errors", e},
                       {"max_e_inf", res.max_e_inf},
                       {"max_e_2", res.max_e_2}};
+  }
+  if (m.hydro) {
+    const double M1 = m.hydro->water_mass(m.heat->Sr),
+                 Min = m.hydro->inflow_volume * s.materials[0].props.rho_l;
+    j["hydraulic"] = {
+        {"integrator", s.hydraulic->integrator},
+        {"sweeps", m.hydro->sweeps_done},
+        {"kernel_wall_s", m.hydro->wall_s},
+        {"particle_sweeps_per_second",
+         m.hydro->wall_s > 0 ? double(m.hydro->sweeps_done) * m.P().n_real / m.hydro->wall_s : 0.0},
+        {"water_mass_initial_kg_per_m", m.hydro->mass0},
+        {"water_mass_final_kg_per_m", M1},
+        {"inflow_kg_per_m", Min},
+        {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
+        {"reference_errors", hcmp.finish(m)}};
   }
   j["provenance"] = prov.finish();
   res.summary = j;
