@@ -12,6 +12,7 @@
 
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/output.hpp"
+#include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
 
@@ -72,6 +73,23 @@ int check_scene(sph::Model& m) {
   return 0;
 }
 
+// A mechanical scene: leap-frog to the end time; probes, VTU and summary.json in --out.
+int run_mechanical_scene(sph::Model& m, const Args& a, const std::string& file) {
+  const std::string out = a.option("out", default_out("sph", file));
+  const sph::MechRunResult r = sph::run_mechanical(m, out, !a.flag("quiet"));
+  const double n = double(r.particles);
+  std::printf("%s: %zu particles, %ld steps, %.3g s wall, %.3g particle-steps/s\n",
+              m.scene.name.c_str(), r.particles, r.steps, r.wall_s,
+              r.wall_s > 0 ? r.steps * n / r.wall_s : 0.0);
+  std::printf(
+      "  time (s): neighbours %.3g (%ld builds), gradient %.3g, constitutive %.3g, "
+      "momentum %.3g, update %.3g\n",
+      r.timers.neighbours, r.timers.rebuilds, r.timers.gradient, r.timers.constitutive,
+      r.timers.momentum, r.timers.update);
+  std::printf("written %s\n", out.c_str());
+  return 0;
+}
+
 int run_sph(const std::vector<std::string>& argv) {
   const Args a =
       parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads"}, {"check", "quiet"});
@@ -81,7 +99,8 @@ int run_sph(const std::vector<std::string>& argv) {
   const std::string file = a.positional[0];
   const sph::Scene s = sph::load_scene(file, overrides(a));
   auto m = sph::build_model(s);
-  if (a.flag("check")) return check_scene(*m);
+  if (a.flag("check") && !s.mechanical) return check_scene(*m);
+  if (s.mechanical) return run_mechanical_scene(*m, a, file);
   sph::RunOptions o;
   o.out_dir = a.option("out", default_out("sph", file));
   o.progress = !a.flag("quiet");

@@ -7,6 +7,7 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/material.hpp"
+#include "casmf/sph/mechanics.hpp"
 
 namespace casmf::sph {
 
@@ -177,7 +178,7 @@ bool sorted_increasing(const std::vector<double>& v) {
 Scene scene_from_json(const json& j, const std::string& file, const SceneOverrides& ov) {
   const JsonReader r(j, file);
   r.only({"name", "description", "dimension", "dx_m", "h_over_dx", "physics", "materials", "bodies",
-          "boundaries", "thermal", "initial", "time", "outputs", "reference"});
+          "boundaries", "thermal", "mechanical", "initial", "time", "outputs", "reference"});
   Scene s;
   s.file = file;
   s.dir = std::filesystem::path(file).parent_path().string();
@@ -190,6 +191,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   if (!(s.h_ratio >= 1.0 && s.h_ratio <= 2.0)) r.fail("h_over_dx", "expected 1 <= h/dx <= 2 (-)");
 
   // physics
+  bool mechanical = false;
   {
     const json& p = array_at(r, "physics", "a list of physics, e.g. [\"thermal\"]");
     bool thermal = false;
@@ -197,12 +199,17 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       const std::string v = e.is_string() ? e.get<std::string>() : e.dump();
       if (v == "thermal")
         thermal = true;
-      else if (v == "hydraulic" || v == "mechanical")
-        r.fail("physics", "\"" + v + "\" is not available yet (only \"thermal\")");
+      else if (v == "mechanical")
+        mechanical = true;
+      else if (v == "hydraulic")
+        r.fail("physics", "\"" + v + "\" is not available yet (\"thermal\", \"mechanical\")");
       else
-        r.fail("physics", "expected \"thermal\", got " + e.dump());
+        r.fail("physics", "expected \"thermal\" or \"mechanical\", got " + e.dump());
     }
-    if (!thermal) r.fail("physics", "expected [\"thermal\"]");
+    if (!thermal && !mechanical) r.fail("physics", "expected [\"thermal\"] or [\"mechanical\"]");
+    if (thermal && mechanical)
+      r.fail("physics", "\"thermal\" with \"mechanical\" is not joined yet: give one of them");
+    s.thermal = thermal;
   }
 
   // thermal options (read before materials: advection needs rho_c_adv)
@@ -257,7 +264,13 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
 
   // materials
   std::map<std::string, int> mat_index;
-  {
+  if (!s.thermal) {  // mechanical only: materials come from mechanical.materials
+    if (r.has("materials"))
+      r.fail("materials", "not used without \"thermal\": give mechanical.materials");
+    if (r.has("boundaries"))
+      r.fail("boundaries", "thermal boundaries need \"thermal\": give mechanical.walls");
+    mechanical_materials(r, s, mat_index);
+  } else {
     const JsonReader m = req_object(r, "materials", "the materials object");
     if (m.json().empty()) r.fail("materials", "expected at least one material");
     for (const auto& [name, v] : m.json().items()) {
@@ -380,8 +393,10 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     }
   }
 
-  // initial fields
-  {
+  // initial fields (mechanical ones are in mechanical.initial)
+  if (!s.thermal && r.has("initial"))
+    r.fail("initial", "not used without \"thermal\": give mechanical.initial");
+  if (s.thermal) {
     const JsonReader in = req_object(r, "initial", "the initial object");
     in.only({"T_C", "regions"});
     s.T0_C = req_number(in, "T_C", "the initial temperature (degC)");
@@ -502,6 +517,9 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     if (s.profiles.empty()) f.fail("type", "a reference needs at least one profile in outputs");
     s.reference = ref;
   }
+  if (mechanical != r.has("mechanical"))
+    r.fail("mechanical", "expected with \"mechanical\" in physics, and only then");
+  if (mechanical) s.mechanical = read_mechanical_scene(r, s, mat_index);
   if (!ov.vtu) s.vtu_interval_s = -1.0;
   return s;
 }

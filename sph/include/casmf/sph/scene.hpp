@@ -2,6 +2,7 @@
 // outputs, read from JSON and validated key by key (docs/sph-scenes.md is the schema).
 #pragma once
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 namespace casmf::sph {
 
 enum class Side { x_min = 0, x_max = 1, y_min = 2, y_max = 3 };
+
+struct MechanicalSpec;  // mechanics.hpp
 
 struct Layer {
   double y_min = 0, y_max = 0;
@@ -77,6 +80,7 @@ struct Scene {
   std::vector<BoundarySpec> boundaries;
   // physics
   bool thermal = true;
+  std::shared_ptr<const MechanicalSpec> mechanical;  // set when "mechanical" is in physics
   bool corrected = true;               // corrected gradient (false: symmetric pair form)
   bool first_order_correction = true;  // the gradient term of eq. 53
   double max_condition = 50.0;

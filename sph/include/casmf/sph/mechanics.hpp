@@ -1,0 +1,153 @@
+// Mechanics of the SPH solver (design/sph-thm.md sections 4-6): momentum in mass form with
+// Monaghan artificial viscosity, Gray-Monaghan artificial stress, global damping and gravity;
+// the velocity gradient from the corrected gradient, strain increment and spin, Jaumann rotation
+// of sigma*, one constitutive call per particle per step (CASM-F through libcasmf, or linear
+// elasticity for verification problems); dummy walls (no-slip, free-slip) and boundary particles
+// driven by a prescribed velocity field; leap-frog with the solid CFL step (eq. 63).
+//
+// Pore water is not joined yet: the momentum uses the total stress sigma = sigma* - Sr pl I with
+// pl = 0, i.e. sigma*. The hydraulic kernel reads `div_v` (the strain-rate divergence of the
+// solid, 1/s, per particle) and writes `pl` (Pa, per particle, zero until joined).
+#pragma once
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "casmf/integrate.hpp"
+#include "casmf/io/json_reader.hpp"
+#include "casmf/sph/neighbours.hpp"
+#include "casmf/sph/scene.hpp"
+
+namespace casmf::sph {
+
+struct Model;
+
+// ---- scene keys (the "mechanical" object) ----
+
+struct MechMaterialSpec {
+  enum class Type { casmf, elastic };
+  Type type = Type::elastic;
+  std::string file;  // casm-f material file
+  std::shared_ptr<const CasmfModel> model;
+  double E = 0.0, nu = 0.0;  // elastic
+  double rho = 2000.0;       // kg/m^3
+  // casm-f initial-state defaults from the material file
+  double p0 = NAN, s0 = NAN, e0 = NAN, OCR = NAN;
+};
+
+struct MechInitialSpec {                // per body
+  double p_star = 0.0;                  // isotropic confinement sigma* = -p* I (Pa)
+  double si = 0.0;                      // suction (Pa, prescribed: constant through the run)
+  double p0 = NAN, s0 = NAN, e0 = NAN;  // override the material's initial state
+  std::array<double, 2> v{};            // initial velocity (m/s)
+};
+
+struct WallSpec {
+  enum class Type { no_slip, free_slip };
+  int body = 0;
+  Side side = Side::y_min;
+  Type type = Type::no_slip;
+  int layers = 3;
+};
+
+// Boundary particles around a rectangular body moving with v = v0 + G (x - origin).
+struct DrivenSpec {
+  int body = 0;
+  int layers = 3;
+  std::array<double, 2> v0{}, origin{};
+  std::array<double, 4> G{};    // dvx/dx, dvx/dy, dvy/dx, dvy/dy (1/s)
+  bool initialise_body = true;  // start the body's particles on the same field
+  bool whole_body = false;      // the body's own particles are driven too (no ring)
+};
+
+struct MechanicalSpec {
+  std::vector<MechMaterialSpec> materials;  // by the scene's material index
+  std::vector<MechInitialSpec> initial;     // by body index
+  std::array<double, 2> gravity{};          // m/s^2
+  double alpha_visc = 0.1, beta_visc = 0.0;
+  double eps_stress = 0.5;
+  double n_stress = 0.0;  // 0: W(0)/W(dx)
+  double eta_damping = 0.0;
+  double cfl = 0.1;
+  bool jaumann = true;
+  double skin_over_dx = 0.3;  // neighbour-list skin; < 0: rebuild every step
+  std::vector<WallSpec> walls;
+  std::vector<DrivenSpec> driven;
+};
+
+// The two hooks of scene.cpp. A mechanical-only scene takes its material names (and placeholder
+// heat materials) from mechanical.materials; the rest of "mechanical" is read after the bodies.
+void mechanical_materials(const JsonReader& scene, Scene& s, std::map<std::string, int>& index);
+std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
+    const JsonReader& scene, const Scene& s, const std::map<std::string, int>& index);
+
+// ---- fields and kernels ----
+
+enum class MechMode : std::uint8_t { free = 0, driven = 1, no_slip = 2, free_slip = 3 };
+
+struct MechFields {
+  std::vector<MechMode> mode;
+  std::vector<std::int32_t> partner;           // wall particles: nearest free particle
+  std::vector<std::array<double, 2>> normal;   // wall particles: outward normal of the wall
+  std::array<std::vector<double>, 2> v, a, u;  // velocity (half step), acceleration, displacement
+  std::vector<double> m, rho;                  // mass (kg per m depth), density
+  std::vector<MaterialState> state;            // sigma* and internal variables
+  std::vector<double> si;                      // suction (Pa)
+  std::vector<double> div_v;                   // tr(grad v_s) of the last step (1/s)
+  std::vector<double> pl;                      // pore pressure (Pa), 0 until the join
+  std::vector<std::uint8_t> status;            // casmf::Status of the last call
+};
+
+struct MechTimers {
+  double neighbours = 0, gradient = 0, constitutive = 0, momentum = 0, update = 0;
+  long rebuilds = 0, steps = 0;
+};
+
+class Mechanics {
+ public:
+  // Adds the wall and driven particles to m's particles and allocates the fields.
+  explicit Mechanics(Model& m);
+  double stable_dt() const;  // C_CFL h / c_max
+  void step(double dt);      // one leap-frog step
+  const MechFields& fields() const { return F_; }
+  MechFields& fields() { return F_; }
+  const MechTimers& timers() const { return T_; }
+  double kinetic_energy() const;
+  // p* (compression positive), q and the xy shear stress of particle i.
+  double p_star(std::size_t i) const;
+  double q(std::size_t i) const;
+  std::size_t n_rows() const;  // particles with a stress (free + driven)
+  void rebuild();              // neighbour list now
+
+ private:
+  void velocity_gradient_and_stress(double dt);
+  void momentum();
+  Model& m_;
+  const MechanicalSpec& spec_;
+  MechFields F_;
+  MechTimers T_;
+  NeighbourList nbr_;
+  double radius_ = 0.0, skin_ = 0.0;
+  std::array<std::vector<double>, 2> x_built_;
+  double c_max_ = 0.0, W_dx_ = 0.0;
+  long step_ = 0;
+  bool first_ = true;
+};
+
+struct MechRunResult {
+  long steps = 0;
+  double wall_s = 0.0, sim_time = 0.0;
+  MechTimers timers;
+  std::size_t particles = 0;
+};
+
+// Runs a mechanical scene to its end time: probes (probes.csv: t, probe, ux, uy, vx, vy, p_star,
+// q, eq_p, sxx, syy, szz, sxy), VTU at the output times, summary.json.
+MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress);
+
+}  // namespace casmf::sph

@@ -1,0 +1,473 @@
+// Mechanical fields, kernels and the leap-frog step (mechanics.hpp).
+#include "casmf/sph/mechanics.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "casmf/sph/simulation.hpp"
+
+namespace casmf::sph {
+
+namespace {
+
+double pwave_modulus(double E, double nu) {
+  return E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+}
+
+int body_of(const Scene& s, double x, double y) {
+  for (std::size_t b = 0; b < s.bodies.size(); ++b) {
+    const auto& bx = s.bodies[b].box;
+    if (x >= bx[0] && x <= bx[2] && y >= bx[1] && y <= bx[3]) return int(b);
+  }
+  return 0;
+}
+
+std::string dump_state(std::size_t i, const Particles<2>& P, const MaterialState& st,
+                       const StepInput& in) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "particle " << i << " at (" << P.x[0][i] << ", " << P.x[1][i] << ") m: sig* = [";
+  for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << st.sig[k];
+  o << "] Pa, p0* = " << st.p0 << " Pa, s0 = " << st.s0 << " Pa, R = " << st.R << ", e = " << st.e
+    << ", ev_p = " << st.ev_p << ", eq_p = " << st.eq_p << ", ev_sp = " << st.ev_sp << "; deps = [";
+  for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << in.deps[k];
+  o << "], si = " << in.si_n << " -> " << in.si_np1 << " Pa";
+  return o.str();
+}
+
+}  // namespace
+
+Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
+  Particles<2>& P = m.P();
+  const Scene& s = m.scene;
+  const double dx = s.dx, vol = dx * dx;
+  const std::size_t n_body = P.size();
+  std::vector<int> body(n_body);
+  for (std::size_t i = 0; i < n_body; ++i) body[i] = body_of(s, P.x[0][i], P.x[1][i]);
+  F_.mode.assign(n_body, MechMode::free);
+  F_.partner.assign(n_body, -1);
+  F_.normal.assign(n_body, {0.0, 0.0});
+  auto exists = [&](double x, double y) {
+    for (std::size_t j = n_body; j < P.size(); ++j)
+      if (std::abs(P.x[0][j] - x) < 1e-9 * dx && std::abs(P.x[1][j] - y) < 1e-9 * dx) return true;
+    return false;
+  };
+  auto add = [&](double x, double y, int mat, MechMode mode, std::array<double, 2> n, int b) {
+    if (exists(x, y)) return;
+    P.add({x, y}, vol, Kind::dummy, -1, mat);
+    F_.mode.push_back(mode);
+    F_.partner.push_back(-1);
+    F_.normal.push_back(n);
+    body.push_back(b);
+  };
+  // driven rings (or whole bodies)
+  for (const DrivenSpec& d : spec_.driven) {
+    const auto& bx = s.bodies[d.body].box;
+    const int mat = s.bodies[d.body].material;
+    if (d.whole_body) {
+      for (std::size_t i = 0; i < n_body; ++i)
+        if (body[i] == d.body) F_.mode[i] = MechMode::driven;
+      continue;
+    }
+    const long nx = std::lround((bx[2] - bx[0]) / dx), ny = std::lround((bx[3] - bx[1]) / dx);
+    for (long iy = -d.layers; iy < ny + d.layers; ++iy)
+      for (long ix = -d.layers; ix < nx + d.layers; ++ix) {
+        if (ix >= 0 && ix < nx && iy >= 0 && iy < ny) continue;
+        add(bx[0] + (ix + 0.5) * dx, bx[1] + (iy + 0.5) * dx, mat, MechMode::driven, {0, 0},
+            d.body);
+      }
+  }
+  // walls: along the side and past its corners
+  for (const WallSpec& w : spec_.walls) {
+    const auto& bx = s.bodies[w.body].box;
+    const int mat = s.bodies[w.body].material;
+    const MechMode mode =
+        w.type == WallSpec::Type::no_slip ? MechMode::no_slip : MechMode::free_slip;
+    const bool along_x = w.side == Side::y_min || w.side == Side::y_max;
+    const long n = std::lround((along_x ? bx[2] - bx[0] : bx[3] - bx[1]) / dx);
+    for (int k = 0; k < w.layers; ++k)
+      for (long t = -w.layers; t < n + w.layers; ++t) {
+        const double a = (along_x ? bx[0] : bx[1]) + (t + 0.5) * dx;
+        double x = 0, y = 0;
+        std::array<double, 2> nrm{};
+        switch (w.side) {
+          case Side::y_min:
+            x = a, y = bx[1] - (k + 0.5) * dx, nrm = {0, -1};
+            break;
+          case Side::y_max:
+            x = a, y = bx[3] + (k + 0.5) * dx, nrm = {0, 1};
+            break;
+          case Side::x_min:
+            x = bx[0] - (k + 0.5) * dx, y = a, nrm = {-1, 0};
+            break;
+          case Side::x_max:
+            x = bx[2] + (k + 0.5) * dx, y = a, nrm = {1, 0};
+            break;
+        }
+        add(x, y, mat, mode, nrm, w.body);
+      }
+  }
+  const std::size_t N = P.size();
+  // wall partners: the nearest body particle
+  for (std::size_t i = n_body; i < N; ++i) {
+    if (F_.mode[i] != MechMode::no_slip && F_.mode[i] != MechMode::free_slip) continue;
+    double best = INFINITY;
+    for (std::size_t j = 0; j < n_body; ++j) {
+      const double d = std::hypot(P.x[0][j] - P.x[0][i], P.x[1][j] - P.x[1][i]);
+      if (d < best - 1e-12 * dx) best = d, F_.partner[i] = std::int32_t(j);
+    }
+  }
+  // fields
+  for (int c = 0; c < 2; ++c) {
+    F_.v[c].assign(N, 0.0);
+    F_.a[c].assign(N, 0.0);
+    F_.u[c].assign(N, 0.0);
+  }
+  F_.m.resize(N);
+  F_.rho.resize(N);
+  F_.state.resize(N);
+  F_.si.assign(N, 0.0);
+  F_.div_v.assign(N, 0.0);
+  F_.pl.assign(N, 0.0);
+  F_.status.assign(N, 0);
+  for (std::size_t i = 0; i < N; ++i) {
+    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
+    const MechInitialSpec& I = spec_.initial[body[i]];
+    F_.rho[i] = mm.rho;
+    F_.m[i] = mm.rho * P.V[i];
+    F_.v[0][i] = I.v[0];
+    F_.v[1][i] = I.v[1];
+    F_.si[i] = I.si;
+    Vec6 sig = Vec6::Zero();
+    sig.head<3>().setConstant(-I.p_star);
+    if (mm.type == MechMaterialSpec::Type::casmf) {
+      double p0 = !std::isnan(I.p0) ? I.p0 : !std::isnan(mm.p0) ? mm.p0 : mm.OCR * I.p_star;
+      const double s0 = std::max(!std::isnan(I.s0) ? I.s0 : mm.s0, I.si);
+      const double e0 = !std::isnan(I.e0) ? I.e0 : mm.e0;
+      if (std::isnan(p0) || std::isnan(s0) || std::isnan(e0))
+        throw std::runtime_error(s.file +
+                                 ": mechanical.initial: give p0_Pa, s0_Pa and e0 (the "
+                                 "material file has no initial_state for them)");
+      F_.state[i] = mm.model->initial_state(sig, p0, s0, e0, I.si);
+    } else {
+      F_.state[i].sig = sig;
+    }
+  }
+  for (const DrivenSpec& d : spec_.driven) {
+    for (std::size_t i = 0; i < N; ++i) {
+      if (body[i] != d.body) continue;
+      if (F_.mode[i] != MechMode::driven && !(d.initialise_body && F_.mode[i] == MechMode::free))
+        continue;
+      const double rx = P.x[0][i] - d.origin[0], ry = P.x[1][i] - d.origin[1];
+      F_.v[0][i] = d.v0[0] + d.G[0] * rx + d.G[1] * ry;
+      F_.v[1][i] = d.v0[1] + d.G[2] * rx + d.G[3] * ry;
+    }
+  }
+  // wave speed: elastic P-wave modulus, or the casm-f tangent (refreshed in the run)
+  const CubicSpline<2>& K = m_.kernel;
+  W_dx_ = K.W(dx);
+  for (std::size_t i = 0; i < N; ++i) {
+    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
+    double M = 0.0;
+    if (mm.type == MechMaterialSpec::Type::elastic) {
+      M = pwave_modulus(mm.E, mm.nu);
+    } else {
+      StepInput in;
+      in.prescribed_suction = true;
+      in.si_n = in.si_np1 = F_.si[i];
+      const StepResult r = mm.model->integrate(F_.state[i], in);
+      M = std::max(r.tangent(0, 0), r.tangent(1, 1));
+    }
+    c_max_ = std::max(c_max_, std::sqrt(M / F_.rho[i]));
+  }
+  skin_ = spec_.skin_over_dx > 0.0 ? spec_.skin_over_dx * dx : 0.0;
+  radius_ = K.support() + skin_;
+  rebuild();
+}
+
+std::size_t Mechanics::n_rows() const {
+  return F_.mode.size();
+}
+
+void Mechanics::rebuild() {
+  const double t0 = omp_get_wtime();
+  const Particles<2>& P = m_.P();
+  nbr_ = build_neighbours(P, P.size(), radius_);
+  x_built_ = P.x;
+  ++T_.rebuilds;
+  T_.neighbours += omp_get_wtime() - t0;
+}
+
+double Mechanics::stable_dt() const {
+  return spec_.cfl * m_.h / c_max_;
+}
+
+double Mechanics::p_star(std::size_t i) const {
+  return mean_pressure(F_.state[i].sig);
+}
+double Mechanics::q(std::size_t i) const {
+  return deviatoric_q(F_.state[i].sig);
+}
+
+double Mechanics::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < F_.mode.size(); ++i)
+    if (F_.mode[i] == MechMode::free)
+      e += 0.5 * F_.m[i] * (F_.v[0][i] * F_.v[0][i] + F_.v[1][i] * F_.v[1][i]);
+  return e;
+}
+
+// Velocity gradient (corrected gradient, eq. 52), strain increment and spin, Jaumann rotation of
+// sigma* by the spin over the step, and the constitutive update.
+void Mechanics::velocity_gradient_and_stress(double dt) {
+  Particles<2>& P = m_.P();
+  const CubicSpline<2>& K = m_.kernel;
+  const std::size_t N = P.size();
+  const double r2 = K.support() * K.support();
+  const double max_cond = m_.scene.max_condition;
+  const bool refresh_c = step_ % 20 == 0;
+  std::vector<Vec6> deps(N, Vec6::Zero());
+  std::vector<double> spin(N, 0.0);
+  const double t0 = omp_get_wtime();
+#pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
+  for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
+    const std::size_t i = std::size_t(ii);
+    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    double M[2][2] = {{0, 0}, {0, 0}}, G[2][2] = {{0, 0}, {0, 0}};
+    for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
+      const std::int32_t j = nbr_.index[k];
+      const double rx = P.x[0][j] - P.x[0][i], ry = P.x[1][j] - P.x[1][i];
+      const double d2 = rx * rx + ry * ry;
+      if (d2 >= r2) continue;
+      const double d = std::sqrt(d2);
+      const double f = -K.dWdr(d) / d * F_.m[j] / F_.rho[j];  // V_j grad_i W_ij = f r
+      const double gx = f * rx, gy = f * ry;
+      M[0][0] += rx * gx, M[0][1] += rx * gy, M[1][0] += ry * gx, M[1][1] += ry * gy;
+      const double dvx = F_.v[0][j] - F_.v[0][i], dvy = F_.v[1][j] - F_.v[1][i];
+      G[0][0] += dvx * gx, G[0][1] += dvx * gy, G[1][0] += dvy * gx, G[1][1] += dvy * gy;
+    }
+    // corrected: grad v = G M^{-1} (M symmetric), guarded by its condition number
+    const double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    const double tr = M[0][0] + M[1][1];
+    const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+    const double l1 = 0.5 * tr + disc, l2 = 0.5 * tr - disc;
+    double Gv[2][2];
+    if (l2 > 0.0 && l1 / l2 <= max_cond) {
+      const double Mi[2][2] = {{M[1][1] / det, -M[0][1] / det}, {-M[1][0] / det, M[0][0] / det}};
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) Gv[a][b] = G[a][0] * Mi[0][b] + G[a][1] * Mi[1][b];
+    } else {
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) Gv[a][b] = G[a][b];
+    }
+    Vec6 e = Vec6::Zero();
+    e[0] = Gv[0][0] * dt;
+    e[1] = Gv[1][1] * dt;
+    e[3] = 0.5 * (Gv[0][1] + Gv[1][0]) * dt;
+    deps[i] = e;
+    spin[i] = 0.5 * (Gv[0][1] - Gv[1][0]) * dt;  // omega_xy dt
+    F_.div_v[i] = Gv[0][0] + Gv[1][1];
+  }
+  const double t1 = omp_get_wtime();
+  T_.gradient += t1 - t0;
+  std::int64_t failed = -1;
+  std::string message;
+  double c2_max = 0.0;
+#pragma omp parallel for schedule(static) \
+    reduction(max                         \
+              : c2_max) if (std::int64_t(N) > parallel_threshold)
+  for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
+    const std::size_t i = std::size_t(ii);
+    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    MaterialState& st = F_.state[i];
+    if (spec_.jaumann && spin[i] != 0.0) {
+      // sigma <- Q sigma Q^T with Q = exp(W dt), W = [[0, w], [-w, 0]]: exact for rigid spin
+      const double c = std::cos(spin[i]), sn = std::sin(spin[i]);
+      const double sxx = st.sig[0], syy = st.sig[1], sxy = st.sig[3];
+      st.sig[0] = c * c * sxx + 2 * c * sn * sxy + sn * sn * syy;
+      st.sig[1] = sn * sn * sxx - 2 * c * sn * sxy + c * c * syy;
+      st.sig[3] = (c * c - sn * sn) * sxy + c * sn * (syy - sxx);
+      const double syz = st.sig[4], szx = st.sig[5];  // (zx, yz) rotate as a vector
+      st.sig[5] = c * szx + sn * syz;
+      st.sig[4] = -sn * szx + c * syz;
+    }
+    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
+    if (mm.type == MechMaterialSpec::Type::elastic) {
+      const double G = mm.E / (2.0 * (1.0 + mm.nu));
+      const double lam = mm.E * mm.nu / ((1.0 + mm.nu) * (1.0 - 2.0 * mm.nu));
+      const double tv = deps[i][0] + deps[i][1] + deps[i][2];
+      for (int k = 0; k < 3; ++k) st.sig[k] += lam * tv + 2.0 * G * deps[i][k];
+      for (int k = 3; k < 6; ++k) st.sig[k] += 2.0 * G * deps[i][k];
+      F_.status[i] = std::uint8_t(Status::elastic);
+      continue;
+    }
+    StepInput in;
+    in.deps = deps[i];
+    in.prescribed_suction = true;
+    in.si_n = in.si_np1 = F_.si[i];
+    IntegrateOptions opt;
+    opt.tangent = refresh_c;
+    const StepResult r = mm.model->integrate(st, in, opt);
+    F_.status[i] = std::uint8_t(r.status);
+    if (r.status == Status::failed) {
+#pragma omp critical
+      if (failed < 0 || ii < failed) {
+        failed = ii;
+        message = dump_state(i, P, st, in);
+      }
+      continue;
+    }
+    st = r.state;
+    if (refresh_c)
+      c2_max = std::max(c2_max, std::max(r.tangent(0, 0), r.tangent(1, 1)) / F_.rho[i]);
+  }
+  T_.constitutive += omp_get_wtime() - t1;
+  if (failed >= 0)
+    throw std::runtime_error("casm-f integration failed (after libcasmf's sub-stepping) at step " +
+                             std::to_string(step_) + ": " + message);
+  if (refresh_c && c2_max > 0.0) {
+    // elastic materials keep their modulus in c_max_; casm-f refreshes it (never below elastic)
+    double ce = 0.0;
+    for (const MechMaterialSpec& mm : spec_.materials)
+      if (mm.type == MechMaterialSpec::Type::elastic)
+        ce = std::max(ce, std::sqrt(pwave_modulus(mm.E, mm.nu) / mm.rho));
+    c_max_ = std::max(ce, std::sqrt(c2_max));
+  }
+  // volumes and densities follow the strain
+  for (std::size_t i = 0; i < N; ++i) {
+    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    P.V[i] *= 1.0 + deps[i][0] + deps[i][1];
+    F_.rho[i] = F_.m[i] / P.V[i];
+  }
+  // walls carry the stress (and density) of their partners
+  for (std::size_t i = 0; i < N; ++i)
+    if (F_.partner[i] >= 0) {
+      F_.state[i].sig = F_.state[F_.partner[i]].sig;
+      F_.rho[i] = F_.rho[F_.partner[i]];
+    }
+}
+
+// Momentum in mass form (design page section 4) for the free particles.
+void Mechanics::momentum() {
+  const double t0 = omp_get_wtime();
+  const Particles<2>& P = m_.P();
+  const CubicSpline<2>& K = m_.kernel;
+  const std::size_t N = P.size();
+  const double h = m_.h, r2 = K.support() * K.support();
+  const double n_exp = spec_.n_stress > 0.0 ? spec_.n_stress : K.W(0.0) / W_dx_;
+  // artificial stress R (Gray, Monaghan & Swift 2001), over rho^2 already
+  std::vector<std::array<double, 3>> R(N, {0.0, 0.0, 0.0});
+  std::vector<std::array<double, 3>> S(N);  // sigma / rho^2 (xx, yy, xy), total stress
+  for (std::size_t i = 0; i < N; ++i) {
+    const double ir2 = 1.0 / (F_.rho[i] * F_.rho[i]);
+    const Vec6& sg = F_.state[i].sig;
+    // total stress sigma = sigma* - Sr pl I; pl = 0 until the hydraulic join (Sr from there)
+    S[i] = {(sg[0] - F_.pl[i]) * ir2, (sg[1] - F_.pl[i]) * ir2, sg[3] * ir2};
+    if (spec_.eps_stress <= 0.0) continue;
+    const double sxx = S[i][0], syy = S[i][1], sxy = S[i][2];
+    const double th = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+    const double c = std::cos(th), s = std::sin(th);
+    const double a = c * c * sxx + 2 * c * s * sxy + s * s * syy;
+    const double b = s * s * sxx - 2 * c * s * sxy + c * c * syy;
+    const double ra = a > 0.0 ? -spec_.eps_stress * a : 0.0;
+    const double rb = b > 0.0 ? -spec_.eps_stress * b : 0.0;
+    R[i] = {c * c * ra + s * s * rb, s * s * ra + c * c * rb, c * s * (ra - rb)};
+  }
+  const double cd = spec_.eta_damping * c_max_ / h;  // eta_d sqrt(E / (rho h^2))
+  const double alpha = spec_.alpha_visc, beta = spec_.beta_visc, cbar = c_max_;
+#pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
+  for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
+    const std::size_t i = std::size_t(ii);
+    if (F_.mode[i] != MechMode::free) {
+      F_.a[0][i] = F_.a[1][i] = 0.0;
+      continue;
+    }
+    double ax = 0.0, ay = 0.0;
+    for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
+      const std::int32_t j = nbr_.index[k];
+      const double rx = P.x[0][i] - P.x[0][j], ry = P.x[1][i] - P.x[1][j];  // x_ij
+      const double d2 = rx * rx + ry * ry;
+      if (d2 >= r2) continue;
+      const double d = std::sqrt(d2);
+      const double f = K.dWdr(d) / d;  // grad_i W_ij = f x_ij
+      double txx = S[i][0] + S[j][0], tyy = S[i][1] + S[j][1], txy = S[i][2] + S[j][2];
+      const double vx = F_.v[0][i] - F_.v[0][j], vy = F_.v[1][i] - F_.v[1][j];
+      const double vr = vx * rx + vy * ry;
+      if (vr < 0.0 && (alpha > 0.0 || beta > 0.0)) {
+        const double mu = h * vr / (d2 + 0.01 * h * h);
+        const double Pi = (-alpha * cbar * mu + beta * mu * mu) / (0.5 * (F_.rho[i] + F_.rho[j]));
+        txx -= Pi;
+        tyy -= Pi;
+      }
+      if (spec_.eps_stress > 0.0) {
+        const double fn = std::pow(K.W(d) / W_dx_, n_exp);
+        txx += fn * (R[i][0] + R[j][0]);
+        tyy += fn * (R[i][1] + R[j][1]);
+        txy += fn * (R[i][2] + R[j][2]);
+      }
+      const double mj = F_.m[j];
+      ax += mj * (txx * rx + txy * ry) * f;
+      ay += mj * (txy * rx + tyy * ry) * f;
+    }
+    F_.a[0][i] = ax - cd * F_.v[0][i] + spec_.gravity[0];
+    F_.a[1][i] = ay - cd * F_.v[1][i] + spec_.gravity[1];
+  }
+  T_.momentum += omp_get_wtime() - t0;
+}
+
+void Mechanics::step(double dt) {
+  Particles<2>& P = m_.P();
+  const std::size_t N = P.size();
+  momentum();
+  const double t0 = omp_get_wtime();
+  const double kick = first_ ? 0.5 * dt : dt;  // v^{1/2} = v^0 + dt/2 a^0
+  first_ = false;
+  for (std::size_t i = 0; i < N; ++i)
+    if (F_.mode[i] == MechMode::free) {
+      F_.v[0][i] += kick * F_.a[0][i];
+      F_.v[1][i] += kick * F_.a[1][i];
+    }
+  // prescribed velocities at x^n
+  for (const DrivenSpec& d : spec_.driven)
+    for (std::size_t i = 0; i < N; ++i) {
+      if (F_.mode[i] != MechMode::driven) continue;
+      const double rx = P.x[0][i] - d.origin[0], ry = P.x[1][i] - d.origin[1];
+      F_.v[0][i] = d.v0[0] + d.G[0] * rx + d.G[1] * ry;
+      F_.v[1][i] = d.v0[1] + d.G[2] * rx + d.G[3] * ry;
+    }
+  for (std::size_t i = 0; i < N; ++i) {
+    if (F_.mode[i] == MechMode::no_slip) {
+      F_.v[0][i] = F_.v[1][i] = 0.0;
+    } else if (F_.mode[i] == MechMode::free_slip) {
+      const std::int32_t p = F_.partner[i];
+      const auto& n = F_.normal[i];
+      const double vn = F_.v[0][p] * n[0] + F_.v[1][p] * n[1];
+      F_.v[0][i] = F_.v[0][p] - vn * n[0];
+      F_.v[1][i] = F_.v[1][p] - vn * n[1];
+    }
+  }
+  T_.update += omp_get_wtime() - t0;
+  velocity_gradient_and_stress(dt);
+  const double t1 = omp_get_wtime();
+  double moved2 = 0.0;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    for (int c = 0; c < 2; ++c) {
+      P.x[c][i] += dt * F_.v[c][i];
+      F_.u[c][i] += dt * F_.v[c][i];
+    }
+    const double ex = P.x[0][i] - x_built_[0][i], ey = P.x[1][i] - x_built_[1][i];
+    moved2 = std::max(moved2, ex * ex + ey * ey);
+  }
+  T_.update += omp_get_wtime() - t1;
+  ++step_;
+  ++T_.steps;
+  // two particles may approach by twice the largest displacement
+  if (skin_ <= 0.0 || 2.0 * std::sqrt(moved2) > skin_) rebuild();
+}
+
+}  // namespace casmf::sph
