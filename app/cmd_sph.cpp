@@ -2,6 +2,7 @@
 // `casmf bench sph`, and the SPH verification cases of `casmf verify` and `casmf reproduce`.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "casmf/driver/path.hpp"
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/output.hpp"
 #include "casmf/sph/mechanics.hpp"
@@ -353,7 +355,73 @@ std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
   return rows;
 }
 
+// Simple shear S1-S3 (paper 5.1, Fig. 9): the SPH element's centre probe against `casmf path`
+// on the same path (data/paths/fig9_simple_shear_sK.json; the driver shears zx, SPH xy). Errors
+// are the largest differences along the path over the largest driver value of p*, q and the
+// shear stress; comparison.csv in each case's directory holds both curves.
+std::vector<CaseRow> sph_mechanics_verification(const std::string& out_dir, bool quick) {
+  std::vector<CaseRow> rows;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string name = "simple_shear_s" + std::to_string(k);
+    sph::SceneOverrides o;
+    if (quick) o.dx = 0.02;
+    const sph::Scene sc = sph::load_scene(data_dir() + "/scenes/" + name + ".json", o);
+    auto m = sph::build_model(sc);
+    const std::string dir = (std::filesystem::path(out_dir) / name).string();
+    const sph::MechRunResult r = sph::run_mechanical(*m, dir, false);
+    const driver::PathSpec ps =
+        driver::load_path(data_dir() + "/paths/fig9_simple_shear_s" + std::to_string(k) + ".json");
+    const driver::PathResult d = driver::run_path(ps);
+    const double gdot = sc.mechanical->driven.at(0).G[1];
+    std::vector<double> g, p, q, tau;
+    double pm = 0, qm = 0, tm = 0;
+    for (const driver::Row& row : d.rows) {
+      g.push_back(2.0 * row.eps[5]);
+      p.push_back(row.p_star());
+      q.push_back(row.q());
+      tau.push_back(row.state.sig[5]);
+      pm = std::max(pm, std::abs(p.back()));
+      qm = std::max(qm, std::abs(q.back()));
+      tm = std::max(tm, std::abs(tau.back()));
+    }
+    auto at = [&](const std::vector<double>& f, double x) {
+      const auto it = std::upper_bound(g.begin(), g.end(), x);
+      const std::size_t i = std::clamp<std::size_t>(std::size_t(it - g.begin()), 1, g.size() - 1);
+      const double t = (x - g[i - 1]) / (g[i] - g[i - 1]);
+      return (1 - t) * f[i - 1] + t * f[i];
+    };
+    double ep = 0, eq = 0, et = 0;
+    std::ostringstream csv;
+    csv.precision(10);
+    csv << "gamma,p_star_sph,p_star_driver,q_sph,q_driver,tau_sph,tau_driver\n";
+    for (const auto& pr : r.probe_rows) {
+      const double x = gdot * pr.t;
+      const double pr_ = at(p, x), qr = at(q, x), tr = at(tau, x);
+      ep = std::max(ep, std::abs(pr.p_star - pr_) / pm);
+      eq = std::max(eq, std::abs(pr.q - qr) / qm);
+      et = std::max(et, std::abs(pr.sxy - tr) / tm);
+      csv << x << "," << pr.p_star << "," << pr_ << "," << pr.q << "," << qr << "," << pr.sxy << ","
+          << tr << "\n";
+    }
+    write_file_atomic((std::filesystem::path(dir) / "comparison.csv").string(), csv.str());
+    const std::string note = "vs casmf path, to gamma = 0.2, dx = " + std::to_string(sc.dx) + " m";
+    for (const auto& [what, e] : {std::pair{"p*", ep}, std::pair{"q", eq}, std::pair{"tau", et}}) {
+      CaseRow c;
+      c.name = "sph: " + name + " " + what;
+      c.error = e;
+      c.tolerance = 0.02;
+      c.seconds = what == std::string("p*") ? r.wall_s : 0.0;
+      c.pass = e < c.tolerance;
+      c.note = note;
+      rows.push_back(c);
+    }
+  }
+  return rows;
+}
+
 const VerifyRegistrar sph_ver({"sph_heat", 50, sph_verification});
+const VerifyRegistrar sph_mech_ver({"sph_mechanics", 51, sph_mechanics_verification});
+const ReproduceRegistrar sph_mech_rep({"sph_mechanics", 51, sph_mechanics_verification});
 const ReproduceRegistrar sph_rep({"sph_heat", 50, sph_verification});
 
 }  // namespace

@@ -77,6 +77,7 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
     }
     probe_i.push_back(bi);
   }
+  MechRunResult res;
   std::ostringstream probes;
   probes.precision(12);
   probes << "t_s,probe,ux,uy,vx,vy,p_star,q,eq_p,sxx,syy,szz,sxy,status\n";
@@ -89,6 +90,7 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
              << F.v[0][i] << "," << F.v[1][i] << "," << mech.p_star(i) << "," << mech.q(i) << ","
              << F.state[i].eq_p << "," << sg[0] << "," << sg[1] << "," << sg[2] << "," << sg[3]
              << "," << status_name(Status(F.status[i])) << "\n";
+      res.probe_rows.push_back({t, k, mech.p_star(i), mech.q(i), sg[3]});
     }
   };
   std::vector<std::pair<double, std::string>> vtus;
@@ -105,7 +107,6 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
   const double probe_dt = s.probe_interval_s > 0 ? s.probe_interval_s : s.end_s / 100.0;
   double t = 0.0, next_probe = probe_dt;
   std::size_t next_out = 0;
-  MechRunResult res;
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
   while (t < s.end_s * (1.0 - 1e-12)) {

@@ -144,6 +144,12 @@ struct MechRunResult {
   double wall_s = 0.0, sim_time = 0.0;
   MechTimers timers;
   std::size_t particles = 0;
+  struct ProbeRow {
+    double t;
+    std::size_t probe;
+    double p_star, q, sxy;
+  };
+  std::vector<ProbeRow> probe_rows;  // every probe record, as probes.csv
 };
 
 // Runs a mechanical scene to its end time: probes (probes.csv: t, probe, ux, uy, vx, vy, p_star,
