@@ -295,6 +295,76 @@ const BenchRegistrar sph_bench({"sph", "bench sph [--out DIR] [--quick] [--full]
                                 "work-precision of the heat scenes and heat-kernel speed",
                                 bench_sph});
 
+// ---- casmf bench sph-mechanics ----
+
+// An n x n CASM-F element (Table 3, S1) inside 3 driven layers, sheared at 10 1/s.
+nlohmann::json shear_square(int n, double skin) {
+  const double dx = 0.01, L = n * dx;
+  return {{"dx_m", dx},
+          {"physics", {"mechanical"}},
+          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
+          {"mechanical",
+           {{"materials",
+             {{"m",
+               {{"model", "casm-f"}, {"file", data_dir() + "/params/table3.json"}, {"Sr", 0.75}}}}},
+            {"initial", {{"b", {{"p_star_Pa", 1.5e5}, {"si_Pa", 1.2e6}}}}},
+            {"neighbour_skin_over_dx", skin},
+            {"driven", {{{"body", "b"}, {"gradient_1_s", {0.0, 10.0, 0.0, 0.0}}}}}}},
+          {"time", {{"end_s", 1.0}}}};
+}
+
+int bench_sph_mechanics(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "steps"}, {"quick"});
+  const std::string out = a.option("out", "out/bench/sph_mechanics");
+  const bool quick = a.flag("quick");
+  make_output_dir(out);
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "particles,threads,skin_over_dx,steps,rebuilds,wall_s,particle_steps_per_s,neighbours_s,"
+         "gradient_s,constitutive_s,momentum_s,update_s\n";
+  const int max_threads = omp_get_max_threads();
+  std::vector<int> sizes = {100};
+  if (!quick) sizes.push_back(316);
+  for (int n : sizes)
+    for (double skin : {0.3, -1.0})
+      for (int t : {1, 2}) {
+        if (skin < 0 && n > 100) continue;
+        omp_set_num_threads(t);
+        const std::string file = data_dir() + "/scenes/bench_shear.json";
+        auto m = sph::build_model(sph::scene_from_json(shear_square(n, skin), file, {}));
+        sph::Mechanics mech(*m);
+        const long steps = std::stol(a.option("steps", n > 100 ? "10" : "40"));
+        const double dt = mech.stable_dt();
+        mech.step(dt);  // warm-up
+        const sph::MechTimers t0 = mech.timers();
+        const auto c0 = Clock::now();
+        for (long k = 0; k < steps; ++k) mech.step(dt);
+        const double wall = std::chrono::duration<double>(Clock::now() - c0).count();
+        const sph::MechTimers& t1 = mech.timers();
+        const double N = double(m->P().size()), rate = steps * N / wall;
+        std::printf(
+            "mechanics: %7.0f particles, %d thread(s), skin %4.1f dx: %.3g particle-steps/s; "
+            "s: neighbours %.3f (%ld builds), gradient %.3f, constitutive %.3f, momentum "
+            "%.3f, update %.3f\n",
+            N, t, skin, rate, t1.neighbours - t0.neighbours, t1.rebuilds - t0.rebuilds,
+            t1.gradient - t0.gradient, t1.constitutive - t0.constitutive, t1.momentum - t0.momentum,
+            t1.update - t0.update);
+        std::fflush(stdout);
+        csv << N << "," << t << "," << skin << "," << steps << "," << t1.rebuilds - t0.rebuilds
+            << "," << wall << "," << rate << "," << t1.neighbours - t0.neighbours << ","
+            << t1.gradient - t0.gradient << "," << t1.constitutive - t0.constitutive << ","
+            << t1.momentum - t0.momentum << "," << t1.update - t0.update << "\n";
+      }
+  omp_set_num_threads(max_threads);
+  write_file_atomic((std::filesystem::path(out) / "mechanics_rates.csv").string(), csv.str());
+  return 0;
+}
+
+const BenchRegistrar sph_mech_bench({"sph-mechanics",
+                                     "bench sph-mechanics [--out DIR] [--quick] [--steps N]",
+                                     "particle-steps per second of the CASM-F mechanical step",
+                                     bench_sph_mechanics});
+
 // ---- verification cases ----
 
 sph::RunResult run_case(const std::string& name, const std::string& out_dir,
