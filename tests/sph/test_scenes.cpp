@@ -121,8 +121,10 @@ TEST(BadScenes, RejectedWithFileKeyAndExpectation) {
   EXPECT_TRUE(has(m, "bodies[0].material") && has(m, "unknown material")) << m;
   m = rejected([](auto& j) { j["boundaries"][0]["side"] = "left"; });
   EXPECT_TRUE(has(m, "boundaries[0].side") && has(m, "x_min")) << m;
-  m = rejected([](auto& j) { j["physics"] = {"thermal", "mechanical"}; });
+  m = rejected([](auto& j) { j["physics"] = {"thermal", "hydraulic"}; });
   EXPECT_TRUE(has(m, "physics") && has(m, "not available")) << m;
+  m = rejected([](auto& j) { j["physics"] = {"thermal", "mechanical"}; });
+  EXPECT_TRUE(has(m, "physics") && has(m, "not joined")) << m;
   m = rejected([](auto& j) { j["materials"]["slab"]["rho_c_J_m3K"] = "big"; });
   EXPECT_TRUE(has(m, "materials.slab.rho_c_J_m3K") && has(m, "J/m^3/K")) << m;
   m = rejected([](auto& j) { j["time"]["output_times_s"] = {5.0, 1.0}; });
