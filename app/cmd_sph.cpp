@@ -77,6 +77,24 @@ int check_scene(sph::Model& m) {
 
 // A mechanical scene: leap-frog to the end time; probes, VTU and summary.json in --out.
 int run_mechanical_scene(sph::Model& m, const Args& a, const std::string& file) {
+  if (a.flag("check")) {
+    sph::Mechanics mech(m);
+    std::size_t count[5] = {0, 0, 0, 0, 0};
+    for (auto md : mech.fields().mode) ++count[int(md)];
+    const auto t0 = Clock::now();
+    const double dt = mech.stable_dt();
+    for (int k = 0; k < 3; ++k) mech.step(dt);
+    const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / 3.0;
+    std::printf("scene %s (%s)\n", m.scene.name.c_str(), m.scene.file.c_str());
+    std::printf("particles: %zu free, %zu driven, %zu no-slip wall, %zu free-slip wall\n", count[0],
+                count[1], count[2], count[3]);
+    std::printf("time-step limits (s): solid %.4g (CFL %.3g), water n/a, heat n/a\n", dt,
+                m.scene.mechanical->cfl);
+    const double steps = std::ceil(m.scene.end_s / dt);
+    std::printf("projected: %.0f steps, %.3g s per step, %.3g s wall\n", steps, per_step,
+                steps * per_step);
+    return 0;
+  }
   const std::string out = a.option("out", default_out("sph", file));
   const sph::MechRunResult r = sph::run_mechanical(m, out, !a.flag("quiet"));
   const double n = double(r.particles);
@@ -125,7 +143,7 @@ int run_sph(const std::vector<std::string>& argv) {
 const CommandRegistrar sph_reg({"sph",
                                 "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
                                 "[--integrator explicit|cvode] [--rtol R] [--threads N]",
-                                "run an SPH scene (thermal physics)", run_sph});
+                                "run an SPH scene (thermal or mechanical physics)", run_sph});
 
 // ---- casmf bench sph ----
 
