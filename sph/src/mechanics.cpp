@@ -184,6 +184,7 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
     }
     c_max_ = std::max(c_max_, std::sqrt(M / F_.rho[i]));
   }
+  eta_ = spec_.eta_damping;
   skin_ = spec_.skin_over_dx > 0.0 ? spec_.skin_over_dx * dx : 0.0;
   radius_ = K.support() + skin_;
   rebuild();
@@ -377,7 +378,7 @@ void Mechanics::momentum() {
     const double rb = b > 0.0 ? -spec_.eps_stress * b : 0.0;
     R[i] = {c * c * ra + s * s * rb, s * s * ra + c * c * rb, c * s * (ra - rb)};
   }
-  const double cd = spec_.eta_damping * c_max_ / h;  // eta_d sqrt(E / (rho h^2))
+  const double cd = eta_ * c_max_ / h;  // eta_d sqrt(E / (rho h^2))
   const double alpha = spec_.alpha_visc, beta = spec_.beta_visc, cbar = c_max_;
 #pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
   for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
@@ -468,6 +469,33 @@ void Mechanics::step(double dt) {
   ++T_.steps;
   // two particles may approach by twice the largest displacement
   if (skin_ <= 0.0 || 2.0 * std::sqrt(moved2) > skin_) rebuild();
+}
+
+long Mechanics::gravity_loading() {
+  eta_ = spec_.loading_eta;
+  double ke_max = 0.0;
+  long n = 0;
+  for (;; ++n) {
+    if (n >= spec_.loading_max_steps) {
+      eta_ = spec_.eta_damping;
+      throw std::runtime_error(m_.scene.file + ": the gravity-loading stage did not settle in " +
+                               std::to_string(n) + " steps (kinetic energy " +
+                               std::to_string(kinetic_energy()) + " J/m of a largest " +
+                               std::to_string(ke_max) + ")");
+    }
+    step(stable_dt());
+    const double ke = kinetic_energy();
+    ke_max = std::max(ke_max, ke);
+    if (n > 10 && ke_max > 0.0 && ke < spec_.loading_ke_tolerance * ke_max) break;
+  }
+  for (int c = 0; c < 2; ++c)
+    for (std::size_t i = 0; i < F_.u[c].size(); ++i) {
+      F_.u[c][i] = 0.0;
+      if (F_.mode[i] == MechMode::free) F_.v[c][i] = 0.0;
+    }
+  first_ = true;  // the leap-frog restarts from rest
+  eta_ = spec_.eta_damping;
+  return n + 1;
 }
 
 }  // namespace casmf::sph

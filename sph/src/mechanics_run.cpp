@@ -78,6 +78,7 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
     probe_i.push_back(bi);
   }
   MechRunResult res;
+  if (s.mechanical->gravity_loading) res.loading_steps = mech.gravity_loading();
   std::ostringstream probes;
   probes.precision(12);
   probes << "t_s,probe,ux,uy,vx,vy,p_star,q,eq_p,sxx,syy,szz,sxy,status\n";
@@ -153,6 +154,7 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
     j["physics"] = "mechanical";
     j["particles"] = P.size();
     j["steps"] = res.steps;
+    j["gravity_loading_steps"] = res.loading_steps;
     j["dt_cfl_initial_s"] = dt_cfl;
     j["wall_s"] = res.wall_s;
     j["threads"] = omp_get_max_threads();

@@ -106,7 +106,8 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
     const JsonReader& scene, const Scene& s, const std::map<std::string, int>& index) {
   const JsonReader r = scene.object("mechanical");
   r.only({"materials", "initial", "gravity_m_s2", "artificial_viscosity", "artificial_stress",
-          "damping", "cfl", "jaumann", "neighbour_skin_over_dx", "walls", "driven"});
+          "damping", "gravity_loading", "cfl", "jaumann", "neighbour_skin_over_dx", "walls",
+          "driven"});
   auto spec = std::make_shared<MechanicalSpec>();
   std::vector<std::string> mat_names(index.size()), body_names;
   for (const auto& [n, i] : index) mat_names[i] = n;
@@ -180,6 +181,20 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
     spec->eta_damping = d.number("eta", "the damping factor eta_d (-)", 0.0);
     if (!(spec->eta_damping >= 0.0 && spec->eta_damping <= 1.0))
       d.fail("eta", "expected 0 <= eta_d <= 1 (-)");
+  }
+  if (r.has("gravity_loading")) {
+    const JsonReader g = r.object("gravity_loading");
+    g.only({"eta", "ke_tolerance", "max_steps"});
+    spec->gravity_loading = true;
+    spec->loading_eta = g.number("eta", "the damping factor of the stage (-)", 0.1);
+    if (!(spec->loading_eta > 0.0 && spec->loading_eta <= 1.0))
+      g.fail("eta", "expected 0 < eta_d <= 1 (-)");
+    spec->loading_ke_tolerance =
+        g.number("ke_tolerance", "the kinetic energy over its largest value (-)", 1e-6);
+    if (!(spec->loading_ke_tolerance > 0.0 && spec->loading_ke_tolerance < 1.0))
+      g.fail("ke_tolerance", "expected 0 < tolerance < 1 (-)");
+    spec->loading_max_steps = g.integer("max_steps", "the largest number of steps", 1000000);
+    if (spec->loading_max_steps < 1) g.fail("max_steps", "expected >= 1");
   }
   spec->cfl = r.number("cfl", "the solid Courant number (-)", 0.1);
   if (!(spec->cfl > 0.0 && spec->cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");

@@ -96,6 +96,41 @@ TEST(Mechanics, ElasticColumnAtRestCarriesItsWeight) {
   EXPECT_LT(b.mean, 0.5 * a.mean);
 }
 
+TEST(Mechanics, GravityLoadingStageThenTheColumnStaysAtRest) {
+  json j = column(0.0, 0.05);
+  j["mechanical"]["gravity_loading"] = {{"eta", 0.1}, {"ke_tolerance", 1e-8}};
+  auto m = build_model(scene_of(j));
+  Mechanics mech(*m);
+  const long n = mech.gravity_loading();
+  const auto& F = mech.fields();
+  double u0 = 0.0, e_max = 0.0;
+  for (std::size_t i = 0; i < m->P().n_real; ++i) u0 = std::max(u0, std::abs(F.u[1][i]));
+  EXPECT_EQ(u0, 0.0);
+  // undamped afterwards: 0.2 s (about 1.3 periods of the column's first mode)
+  double t = 0.0, v_max = 0.0, u_max = 0.0;
+  while (t < 0.2) {
+    const double dt = mech.stable_dt();
+    mech.step(dt);
+    t += dt;
+    for (std::size_t i = 0; i < m->P().n_real; ++i) {
+      v_max = std::max(v_max, std::hypot(F.v[0][i], F.v[1][i]));
+      u_max = std::max(u_max, std::abs(F.u[1][i]));
+    }
+  }
+  for (std::size_t i = 0; i < m->P().n_real; ++i) {
+    const double y = m->P().x[1][i] - F.u[1][i];
+    e_max = std::max(e_max, std::abs(F.state[i].sig[1] + 2e4 * (1.0 - y)) / 2e4);
+  }
+  // the settlement under gravity is rho g H^2 / (2 M) = 7.4 mm
+  std::printf(
+      "gravity loading: %ld steps; then undamped 0.2 s: max |v| %.2e m/s, max |uy| %.2e m, "
+      "max sigma_yy error %.3e of rho g H\n",
+      n, v_max, u_max, e_max);
+  EXPECT_LT(v_max, 1e-4);
+  EXPECT_LT(u_max, 1e-5);
+  EXPECT_LT(e_max, 0.06);
+}
+
 TEST(Mechanics, RigidRotationLeavesSigmaStarObjective) {
   for (const char* model : {"elastic", "casm-f"}) {
     for (bool jaumann : {true, false}) {
@@ -278,4 +313,7 @@ TEST(Mechanics, BadKeysAreRejected) {
   j = column(0.1);
   j["mechanical"]["materials"]["e"].erase("E_Pa");
   expect_error(j, "E_Pa");
+  j = column(0.1);
+  j["mechanical"]["gravity_loading"] = {{"ke_tolerance", 2.0}};
+  expect_error(j, "ke_tolerance");
 }

@@ -73,6 +73,12 @@ struct MechanicalSpec {
   double eps_stress = 0.5;
   double n_stress = 0.0;  // 0: W(0)/W(dx)
   double eta_damping = 0.0;
+  // Gravity-loading stage before t = 0 (paper Fig. 21(b)): damped steps (eta_d = loading_eta)
+  // until the kinetic energy falls below loading_ke_tolerance times its largest value, then
+  // displacements and velocities are reset to zero; the scene's damping applies afterwards.
+  bool gravity_loading = false;
+  double loading_eta = 0.1, loading_ke_tolerance = 1e-6;
+  long loading_max_steps = 1000000;
   double cfl = 0.1;
   bool jaumann = true;
   double skin_over_dx = 0.3;  // neighbour-list skin; < 0: rebuild every step
@@ -123,6 +129,8 @@ class Mechanics {
   double q(std::size_t i) const;
   std::size_t n_rows() const;  // particles with a stress (free + driven)
   void rebuild();              // neighbour list now
+  // Runs the gravity-loading stage; returns the steps taken (throws if it does not settle).
+  long gravity_loading();
 
  private:
   void velocity_gradient_and_stress(double dt);
@@ -137,6 +145,7 @@ class Mechanics {
   double c_max_ = 0.0, W_dx_ = 0.0;
   long step_ = 0;
   bool first_ = true;
+  double eta_ = 0.0;  // damping in force
 };
 
 struct MechRunResult {
@@ -144,6 +153,7 @@ struct MechRunResult {
   double wall_s = 0.0, sim_time = 0.0;
   MechTimers timers;
   std::size_t particles = 0;
+  long loading_steps = 0;  // gravity-loading stage
   struct ProbeRow {
     double t;
     std::size_t probe;
