@@ -133,6 +133,8 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
   F_.si.assign(N, 0.0);
   F_.div_v.assign(N, 0.0);
   F_.pl.assign(N, 0.0);
+  F_.ev_acc.assign(N, 0.0);
+  F_.Sr.assign(N, 1.0);
   F_.status.assign(N, 0);
   for (std::size_t i = 0; i < N; ++i) {
     const MechMaterialSpec& mm = spec_.materials[P.material[i]];
@@ -272,6 +274,7 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
     deps[i] = e;
     spin[i] = 0.5 * (Gv[0][1] - Gv[1][0]) * dt;  // omega_xy dt
     F_.div_v[i] = Gv[0][0] + Gv[1][1];
+    F_.ev_acc[i] += e[0] + e[1];
   }
   const double t1 = omp_get_wtime();
   T_.gradient += t1 - t0;
@@ -323,6 +326,7 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
       continue;
     }
     st = r.state;
+    F_.Sr[i] = r.Sr;
     if (refresh_c)
       c2_max = std::max(c2_max, std::max(r.tangent(0, 0), r.tangent(1, 1)) / F_.rho[i]);
   }
@@ -367,7 +371,8 @@ void Mechanics::momentum() {
     const double ir2 = 1.0 / (F_.rho[i] * F_.rho[i]);
     const Vec6& sg = F_.state[i].sig;
     // total stress sigma = sigma* - Sr pl I; pl = 0 until the hydraulic join (Sr from there)
-    S[i] = {(sg[0] - F_.pl[i]) * ir2, (sg[1] - F_.pl[i]) * ir2, sg[3] * ir2};
+    const double spl = F_.Sr[i] * F_.pl[i];
+    S[i] = {(sg[0] - spl) * ir2, (sg[1] - spl) * ir2, sg[3] * ir2};
     if (spec_.eps_stress <= 0.0) continue;
     const double sxx = S[i][0], syy = S[i][1], sxy = S[i][2];
     const double th = 0.5 * std::atan2(2.0 * sxy, sxx - syy);

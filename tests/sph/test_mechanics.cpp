@@ -131,6 +131,25 @@ TEST(Mechanics, GravityLoadingStageThenTheColumnStaysAtRest) {
   EXPECT_LT(e_max, 0.06);
 }
 
+TEST(Mechanics, StrainRateDivergenceIsExposedForTheHydraulicKernel) {
+  json j = {{"dx_m", 0.02},
+            {"physics", {"mechanical"}},
+            {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, 0.2, 0.2}}, {"material", "m"}}}},
+            {"mechanical",
+             {{"materials", {{"m", {{"model", "elastic"}, {"E_Pa", 1e7}, {"nu", 0.3}}}}},
+              {"driven",
+               {{{"body", "b"}, {"whole_body", true}, {"gradient_1_s", {0.1, 0.0, 0.0, 0.3}}}}}}},
+            {"time", {{"end_s", 1.0}}}};
+  auto m = build_model(scene_of(j));
+  Mechanics mech(*m);
+  const double dt = 1e-4;
+  for (int k = 0; k < 3; ++k) mech.step(dt);
+  for (std::size_t i = 0; i < m->P().n_real; ++i) {
+    EXPECT_NEAR(mech.fields().div_v[i], 0.4, 1e-10);
+    EXPECT_NEAR(mech.fields().ev_acc[i], 3 * 0.4 * dt, 1e-13);
+  }
+}
+
 TEST(Mechanics, RigidRotationLeavesSigmaStarObjective) {
   for (const char* model : {"elastic", "casm-f"}) {
     for (bool jaumann : {true, false}) {

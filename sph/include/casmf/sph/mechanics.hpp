@@ -7,7 +7,9 @@
 //
 // Pore water is not joined yet: the momentum uses the total stress sigma = sigma* - Sr pl I with
 // pl = 0, i.e. sigma*. The hydraulic kernel reads `div_v` (the strain-rate divergence of the
-// solid, 1/s, per particle) and writes `pl` (Pa, per particle, zero until joined).
+// solid, 1/s, per particle, last step) or `ev_acc` (tr deps accumulated over the mechanical
+// sub-steps, to divide by the macro step and reset), and writes `pl` (Pa, per particle, zero
+// until joined); `Sr` holds libcasmf's saturation of the last call.
 #pragma once
 #include <array>
 #include <cmath>
@@ -105,8 +107,10 @@ struct MechFields {
   std::vector<MaterialState> state;            // sigma* and internal variables
   std::vector<double> si;                      // suction (Pa)
   std::vector<double> div_v;                   // tr(grad v_s) of the last step (1/s)
-  std::vector<double> pl;                      // pore pressure (Pa), 0 until the join
-  std::vector<std::uint8_t> status;            // casmf::Status of the last call
+  std::vector<double> ev_acc;  // tr(deps) accumulated since the hydraulic kernel last reset it
+  std::vector<double> pl;      // pore pressure (Pa), 0 until the join
+  std::vector<double> Sr;      // liquid saturation of the last constitutive call (elastic: 1)
+  std::vector<std::uint8_t> status;  // casmf::Status of the last call
 };
 
 struct MechTimers {
