@@ -2,6 +2,7 @@
 // `casmf bench sph`, and the SPH verification cases of `casmf verify` and `casmf reproduce`.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,8 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "casmf/driver/path.hpp"
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/output.hpp"
+#include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
 
@@ -72,6 +75,41 @@ int check_scene(sph::Model& m) {
   return 0;
 }
 
+// A mechanical scene: leap-frog to the end time; probes, VTU and summary.json in --out.
+int run_mechanical_scene(sph::Model& m, const Args& a, const std::string& file) {
+  if (a.flag("check")) {
+    sph::Mechanics mech(m);
+    std::size_t count[5] = {0, 0, 0, 0, 0};
+    for (auto md : mech.fields().mode) ++count[int(md)];
+    const auto t0 = Clock::now();
+    const double dt = mech.stable_dt();
+    for (int k = 0; k < 3; ++k) mech.step(dt);
+    const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / 3.0;
+    std::printf("scene %s (%s)\n", m.scene.name.c_str(), m.scene.file.c_str());
+    std::printf("particles: %zu free, %zu driven, %zu no-slip wall, %zu free-slip wall\n", count[0],
+                count[1], count[2], count[3]);
+    std::printf("time-step limits (s): solid %.4g (CFL %.3g), water n/a, heat n/a\n", dt,
+                m.scene.mechanical->cfl);
+    const double steps = std::ceil(m.scene.end_s / dt);
+    std::printf("projected: %.0f steps, %.3g s per step, %.3g s wall\n", steps, per_step,
+                steps * per_step);
+    return 0;
+  }
+  const std::string out = a.option("out", default_out("sph", file));
+  const sph::MechRunResult r = sph::run_mechanical(m, out, !a.flag("quiet"));
+  const double n = double(r.particles);
+  std::printf("%s: %zu particles, %ld steps, %.3g s wall, %.3g particle-steps/s\n",
+              m.scene.name.c_str(), r.particles, r.steps, r.wall_s,
+              r.wall_s > 0 ? r.steps * n / r.wall_s : 0.0);
+  std::printf(
+      "  time (s): neighbours %.3g (%ld builds), gradient %.3g, constitutive %.3g, "
+      "momentum %.3g, update %.3g\n",
+      r.timers.neighbours, r.timers.rebuilds, r.timers.gradient, r.timers.constitutive,
+      r.timers.momentum, r.timers.update);
+  std::printf("written %s\n", out.c_str());
+  return 0;
+}
+
 int run_sph(const std::vector<std::string>& argv) {
   const Args a =
       parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads"}, {"check", "quiet"});
@@ -81,7 +119,8 @@ int run_sph(const std::vector<std::string>& argv) {
   const std::string file = a.positional[0];
   const sph::Scene s = sph::load_scene(file, overrides(a));
   auto m = sph::build_model(s);
-  if (a.flag("check")) return check_scene(*m);
+  if (a.flag("check") && !s.mechanical) return check_scene(*m);
+  if (s.mechanical) return run_mechanical_scene(*m, a, file);
   sph::RunOptions o;
   o.out_dir = a.option("out", default_out("sph", file));
   o.progress = !a.flag("quiet");
@@ -104,7 +143,7 @@ int run_sph(const std::vector<std::string>& argv) {
 const CommandRegistrar sph_reg({"sph",
                                 "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
                                 "[--integrator explicit|cvode] [--rtol R] [--threads N]",
-                                "run an SPH scene (thermal physics)", run_sph});
+                                "run an SPH scene (thermal or mechanical physics)", run_sph});
 
 // ---- casmf bench sph ----
 
@@ -274,6 +313,76 @@ const BenchRegistrar sph_bench({"sph", "bench sph [--out DIR] [--quick] [--full]
                                 "work-precision of the heat scenes and heat-kernel speed",
                                 bench_sph});
 
+// ---- casmf bench sph-mechanics ----
+
+// An n x n CASM-F element (Table 3, S1) inside 3 driven layers, sheared at 10 1/s.
+nlohmann::json shear_square(int n, double skin) {
+  const double dx = 0.01, L = n * dx;
+  return {{"dx_m", dx},
+          {"physics", {"mechanical"}},
+          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
+          {"mechanical",
+           {{"materials",
+             {{"m",
+               {{"model", "casm-f"}, {"file", data_dir() + "/params/table3.json"}, {"Sr", 0.75}}}}},
+            {"initial", {{"b", {{"p_star_Pa", 1.5e5}, {"si_Pa", 1.2e6}}}}},
+            {"neighbour_skin_over_dx", skin},
+            {"driven", {{{"body", "b"}, {"gradient_1_s", {0.0, 10.0, 0.0, 0.0}}}}}}},
+          {"time", {{"end_s", 1.0}}}};
+}
+
+int bench_sph_mechanics(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "steps"}, {"quick"});
+  const std::string out = a.option("out", "out/bench/sph_mechanics");
+  const bool quick = a.flag("quick");
+  make_output_dir(out);
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "particles,threads,skin_over_dx,steps,rebuilds,wall_s,particle_steps_per_s,neighbours_s,"
+         "gradient_s,constitutive_s,momentum_s,update_s\n";
+  const int max_threads = omp_get_max_threads();
+  std::vector<int> sizes = {100};
+  if (!quick) sizes.push_back(316);
+  for (int n : sizes)
+    for (double skin : {0.3, -1.0})
+      for (int t : {1, 2}) {
+        if (skin < 0 && n > 100) continue;
+        omp_set_num_threads(t);
+        const std::string file = data_dir() + "/scenes/bench_shear.json";
+        auto m = sph::build_model(sph::scene_from_json(shear_square(n, skin), file, {}));
+        sph::Mechanics mech(*m);
+        const long steps = std::stol(a.option("steps", n > 100 ? "10" : "40"));
+        const double dt = mech.stable_dt();
+        mech.step(dt);  // warm-up
+        const sph::MechTimers t0 = mech.timers();
+        const auto c0 = Clock::now();
+        for (long k = 0; k < steps; ++k) mech.step(dt);
+        const double wall = std::chrono::duration<double>(Clock::now() - c0).count();
+        const sph::MechTimers& t1 = mech.timers();
+        const double N = double(m->P().size()), rate = steps * N / wall;
+        std::printf(
+            "mechanics: %7.0f particles, %d thread(s), skin %4.1f dx: %.3g particle-steps/s; "
+            "s: neighbours %.3f (%ld builds), gradient %.3f, constitutive %.3f, momentum "
+            "%.3f, update %.3f\n",
+            N, t, skin, rate, t1.neighbours - t0.neighbours, t1.rebuilds - t0.rebuilds,
+            t1.gradient - t0.gradient, t1.constitutive - t0.constitutive, t1.momentum - t0.momentum,
+            t1.update - t0.update);
+        std::fflush(stdout);
+        csv << N << "," << t << "," << skin << "," << steps << "," << t1.rebuilds - t0.rebuilds
+            << "," << wall << "," << rate << "," << t1.neighbours - t0.neighbours << ","
+            << t1.gradient - t0.gradient << "," << t1.constitutive - t0.constitutive << ","
+            << t1.momentum - t0.momentum << "," << t1.update - t0.update << "\n";
+      }
+  omp_set_num_threads(max_threads);
+  write_file_atomic((std::filesystem::path(out) / "mechanics_rates.csv").string(), csv.str());
+  return 0;
+}
+
+const BenchRegistrar sph_mech_bench({"sph-mechanics",
+                                     "bench sph-mechanics [--out DIR] [--quick] [--steps N]",
+                                     "particle-steps per second of the CASM-F mechanical step",
+                                     bench_sph_mechanics});
+
 // ---- verification cases ----
 
 sph::RunResult run_case(const std::string& name, const std::string& out_dir,
@@ -354,7 +463,73 @@ std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
   return rows;
 }
 
+// Simple shear S1-S3 (paper 5.1, Fig. 9): the SPH element's centre probe against `casmf path`
+// on the same path (data/paths/fig9_simple_shear_sK.json; the driver shears zx, SPH xy). Errors
+// are the largest differences along the path over the largest driver value of p*, q and the
+// shear stress; comparison.csv in each case's directory holds both curves.
+std::vector<CaseRow> sph_mechanics_verification(const std::string& out_dir, bool quick) {
+  std::vector<CaseRow> rows;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string name = "simple_shear_s" + std::to_string(k);
+    sph::SceneOverrides o;
+    if (quick) o.dx = 0.02;
+    const sph::Scene sc = sph::load_scene(data_dir() + "/scenes/" + name + ".json", o);
+    auto m = sph::build_model(sc);
+    const std::string dir = (std::filesystem::path(out_dir) / name).string();
+    const sph::MechRunResult r = sph::run_mechanical(*m, dir, false);
+    const driver::PathSpec ps =
+        driver::load_path(data_dir() + "/paths/fig9_simple_shear_s" + std::to_string(k) + ".json");
+    const driver::PathResult d = driver::run_path(ps);
+    const double gdot = sc.mechanical->driven.at(0).G[1];
+    std::vector<double> g, p, q, tau;
+    double pm = 0, qm = 0, tm = 0;
+    for (const driver::Row& row : d.rows) {
+      g.push_back(2.0 * row.eps[5]);
+      p.push_back(row.p_star());
+      q.push_back(row.q());
+      tau.push_back(row.state.sig[5]);
+      pm = std::max(pm, std::abs(p.back()));
+      qm = std::max(qm, std::abs(q.back()));
+      tm = std::max(tm, std::abs(tau.back()));
+    }
+    auto at = [&](const std::vector<double>& f, double x) {
+      const auto it = std::upper_bound(g.begin(), g.end(), x);
+      const std::size_t i = std::clamp<std::size_t>(std::size_t(it - g.begin()), 1, g.size() - 1);
+      const double t = (x - g[i - 1]) / (g[i] - g[i - 1]);
+      return (1 - t) * f[i - 1] + t * f[i];
+    };
+    double ep = 0, eq = 0, et = 0;
+    std::ostringstream csv;
+    csv.precision(10);
+    csv << "gamma,p_star_sph,p_star_driver,q_sph,q_driver,tau_sph,tau_driver\n";
+    for (const auto& pr : r.probe_rows) {
+      const double x = gdot * pr.t;
+      const double pr_ = at(p, x), qr = at(q, x), tr = at(tau, x);
+      ep = std::max(ep, std::abs(pr.p_star - pr_) / pm);
+      eq = std::max(eq, std::abs(pr.q - qr) / qm);
+      et = std::max(et, std::abs(pr.sxy - tr) / tm);
+      csv << x << "," << pr.p_star << "," << pr_ << "," << pr.q << "," << qr << "," << pr.sxy << ","
+          << tr << "\n";
+    }
+    write_file_atomic((std::filesystem::path(dir) / "comparison.csv").string(), csv.str());
+    const std::string note = "vs casmf path, to gamma = 0.2, dx = " + std::to_string(sc.dx) + " m";
+    for (const auto& [what, e] : {std::pair{"p*", ep}, std::pair{"q", eq}, std::pair{"tau", et}}) {
+      CaseRow c;
+      c.name = "sph: " + name + " " + what;
+      c.error = e;
+      c.tolerance = 0.02;
+      c.seconds = what == std::string("p*") ? r.wall_s : 0.0;
+      c.pass = e < c.tolerance;
+      c.note = note;
+      rows.push_back(c);
+    }
+  }
+  return rows;
+}
+
 const VerifyRegistrar sph_ver({"sph_heat", 50, sph_verification});
+const VerifyRegistrar sph_mech_ver({"sph_mechanics", 51, sph_mechanics_verification});
+const ReproduceRegistrar sph_mech_rep({"sph_mechanics", 51, sph_mechanics_verification});
 const ReproduceRegistrar sph_rep({"sph_heat", 50, sph_verification});
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/material.hpp"
+#include "casmf/sph/mechanics.hpp"
 
 namespace casmf::sph {
 
@@ -177,7 +178,8 @@ bool sorted_increasing(const std::vector<double>& v) {
 Scene scene_from_json(const json& j, const std::string& file, const SceneOverrides& ov) {
   const JsonReader r(j, file);
   r.only({"name", "description", "dimension", "dx_m", "h_over_dx", "physics", "materials", "bodies",
-          "boundaries", "thermal", "hydraulic", "initial", "time", "outputs", "reference"});
+          "boundaries", "thermal", "hydraulic", "mechanical", "initial", "time", "outputs",
+          "reference"});
   Scene s;
   s.file = file;
   s.dir = std::filesystem::path(file).parent_path().string();
@@ -191,6 +193,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
 
   // physics
   bool hydraulic = false;
+  bool mechanical = false;
   {
     const json& p = array_at(r, "physics", "a list of physics, e.g. [\"thermal\"]");
     bool thermal = false;
@@ -201,11 +204,20 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       else if (v == "hydraulic")
         hydraulic = true;
       else if (v == "mechanical")
-        r.fail("physics", "\"" + v + "\" is not available yet (\"thermal\", \"hydraulic\")");
+        mechanical = true;
       else
-        r.fail("physics", "expected \"thermal\" or \"hydraulic\", got " + e.dump());
+        r.fail("physics", "expected \"thermal\", \"hydraulic\" or \"mechanical\", got " + e.dump());
     }
-    if (!thermal) r.fail("physics", "expected [\"thermal\"]");
+    // Joined so far: thermal, thermal + hydraulic (rigid), mechanical alone.
+    if (!thermal && !mechanical)
+      r.fail("physics", "expected [\"thermal\"], [\"thermal\", \"hydraulic\"] or [\"mechanical\"]");
+    if (hydraulic && !thermal)
+      r.fail("physics", "\"hydraulic\" needs \"thermal\" (rigid thermal-hydraulic scenes)");
+    if (mechanical && (thermal || hydraulic))
+      r.fail("physics",
+             "\"mechanical\" with \"thermal\" or \"hydraulic\" is not joined yet: give "
+             "[\"mechanical\"] alone");
+    s.thermal = thermal;
   }
 
   // thermal options (read before materials: advection needs rho_c_adv)
@@ -260,7 +272,13 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
 
   // materials
   std::map<std::string, int> mat_index;
-  {
+  if (!s.thermal) {  // mechanical only: materials come from mechanical.materials
+    if (r.has("materials"))
+      r.fail("materials", "not used without \"thermal\": give mechanical.materials");
+    if (r.has("boundaries"))
+      r.fail("boundaries", "thermal boundaries need \"thermal\": give mechanical.walls");
+    mechanical_materials(r, s, mat_index);
+  } else {
     const JsonReader m = req_object(r, "materials", "the materials object");
     if (m.json().empty()) r.fail("materials", "expected at least one material");
     for (const auto& [name, v] : m.json().items()) {
@@ -383,8 +401,10 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     }
   }
 
-  // initial fields
-  {
+  // initial fields (mechanical ones are in mechanical.initial)
+  if (!s.thermal && r.has("initial"))
+    r.fail("initial", "not used without \"thermal\": give mechanical.initial");
+  if (s.thermal) {
     const JsonReader in = req_object(r, "initial", "the initial object");
     in.only({"T_C", "regions"});
     s.T0_C = req_number(in, "T_C", "the initial temperature (degC)");
@@ -510,6 +530,9 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     if (s.profiles.empty()) f.fail("type", "a reference needs at least one profile in outputs");
     s.reference = ref;
   }
+  if (mechanical != r.has("mechanical"))
+    r.fail("mechanical", "expected with \"mechanical\" in physics, and only then");
+  if (mechanical) s.mechanical = read_mechanical_scene(r, s, mat_index);
   if (!ov.vtu) s.vtu_interval_s = -1.0;
   return s;
 }
