@@ -71,25 +71,7 @@ std::array<double, 4> box(const JsonReader& r, const std::string& k) {
 }
 
 ThermalProperties read_thermal(const JsonReader& t, double rho_i) {
-  t.only({"lambda_s", "lambda_l", "lambda_i", "c_s", "c_l", "c_i", "rho_s", "rho_l", "mixing"});
-  ThermalProperties th;
-  th.lambda_s = req_positive(t, "lambda_s", "the solid conductivity (W/m/K)");
-  th.lambda_l = req_positive(t, "lambda_l", "the water conductivity (W/m/K)");
-  th.lambda_i = req_positive(t, "lambda_i", "the ice conductivity (W/m/K)");
-  th.c_s = req_positive(t, "c_s", "the solid heat capacity (J/kg/K)");
-  th.c_l = req_positive(t, "c_l", "the water heat capacity (J/kg/K)");
-  th.c_i = req_positive(t, "c_i", "the ice heat capacity (J/kg/K)");
-  th.rho_s = req_positive(t, "rho_s", "the solid density (kg/m^3)");
-  th.rho_l = req_positive(t, "rho_l", "the water density (kg/m^3)");
-  th.rho_i = rho_i;
-  const std::string mix = t.string("mixing", "\"geometric\" or \"arithmetic\"", "geometric");
-  if (mix == "geometric")
-    th.mixing = ConductivityMixing::geometric;
-  else if (mix == "arithmetic")
-    th.mixing = ConductivityMixing::arithmetic;
-  else
-    t.fail("mixing", "expected \"geometric\" or \"arithmetic\", got \"" + mix + "\"");
-  return th;
+  return thermal_from_json(t, rho_i);  // the material files' reader
 }
 
 HeatMaterial read_material(const JsonReader& r, const std::string& name, const std::string& dir,

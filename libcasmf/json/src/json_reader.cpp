@@ -19,13 +19,13 @@ bool JsonReader::has(const std::string& k) const {
   return j_.contains(k) && !j_.at(k).is_null();
 }
 
-const nlohmann::json& JsonReader::at(const std::string& k) const {
-  if (!has(k)) fail(k, "missing");
+const nlohmann::json& JsonReader::at(const std::string& k, const std::string& what) const {
+  if (!has(k)) fail(k, what.empty() ? "missing" : "missing: expected " + what);
   return j_.at(k);
 }
 
 double JsonReader::number(const std::string& k, const std::string& what) const {
-  const auto& v = at(k);
+  const auto& v = at(k, what);
   if (!v.is_number()) fail(k, "expected " + what + ", got " + v.dump());
   const double x = v.get<double>();
   if (!std::isfinite(x)) fail(k, "expected a finite number: " + what);
@@ -38,12 +38,12 @@ double JsonReader::number(const std::string& k, const std::string& what, double 
 
 double JsonReader::positive(const std::string& k, const std::string& what) const {
   const double x = number(k, what);
-  if (!(x > 0.0)) fail(k, "expected " + what + " > 0, got " + at(k).dump());
+  if (!(x > 0.0)) fail(k, "expected " + what + " > 0, got " + at(k, what).dump());
   return x;
 }
 
 int JsonReader::integer(const std::string& k, const std::string& what) const {
-  const auto& v = at(k);
+  const auto& v = at(k, what);
   if (!v.is_number_integer()) fail(k, "expected " + what + " (an integer), got " + v.dump());
   return v.get<int>();
 }
@@ -53,7 +53,7 @@ int JsonReader::integer(const std::string& k, const std::string& what, int fallb
 }
 
 bool JsonReader::boolean(const std::string& k) const {
-  const auto& v = at(k);
+  const auto& v = at(k, "true or false");
   if (!v.is_boolean()) fail(k, "expected true or false, got " + v.dump());
   return v.get<bool>();
 }
@@ -63,7 +63,7 @@ bool JsonReader::boolean(const std::string& k, bool fallback) const {
 }
 
 std::string JsonReader::string(const std::string& k, const std::string& what) const {
-  const auto& v = at(k);
+  const auto& v = at(k, what);
   if (!v.is_string()) fail(k, "expected " + what + " (a string), got " + v.dump());
   return v.get<std::string>();
 }
@@ -74,7 +74,7 @@ std::string JsonReader::string(const std::string& k, const std::string& what,
 }
 
 JsonReader JsonReader::object(const std::string& k) const {
-  const auto& v = at(k);
+  const auto& v = at(k, "a JSON object");
   if (!v.is_object()) fail(k, "expected a JSON object, got " + v.dump());
   return JsonReader(v, file_, key(k));
 }

@@ -39,6 +39,28 @@ FreezingCurve freezing_curve_from_json(const JsonReader& r, const ClausiusClapey
   return c;
 }
 
+ThermalProperties thermal_from_json(const JsonReader& t, double rho_i) {
+  t.only({"lambda_s", "lambda_l", "lambda_i", "c_s", "c_l", "c_i", "rho_s", "rho_l", "mixing"});
+  ThermalProperties th;
+  th.lambda_s = t.positive("lambda_s", "the solid conductivity (W/m/K)");
+  th.lambda_l = t.positive("lambda_l", "the water conductivity (W/m/K)");
+  th.lambda_i = t.positive("lambda_i", "the ice conductivity (W/m/K)");
+  th.c_s = t.positive("c_s", "the solid heat capacity (J/kg/K)");
+  th.c_l = t.positive("c_l", "the water heat capacity (J/kg/K)");
+  th.c_i = t.positive("c_i", "the ice heat capacity (J/kg/K)");
+  th.rho_s = t.positive("rho_s", "the solid density (kg/m^3)");
+  th.rho_l = t.positive("rho_l", "the water density (kg/m^3)");
+  th.rho_i = rho_i;
+  const std::string mix = t.string("mixing", "\"geometric\" or \"arithmetic\"", "geometric");
+  if (mix == "geometric")
+    th.mixing = ConductivityMixing::geometric;
+  else if (mix == "arithmetic")
+    th.mixing = ConductivityMixing::arithmetic;
+  else
+    t.fail("mixing", "expected \"geometric\" or \"arithmetic\", got \"" + mix + "\"");
+  return th;
+}
+
 Material material_from_json(const nlohmann::json& j, const std::string& file) {
   const JsonReader r(j, file);
   Material m;
@@ -96,28 +118,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& file) {
     const std::string& k = e.key();
     throw InputError(file, k, std::string(e.what()).substr(k.size() + 2));
   }
-  if (r.has("thermal")) {
-    const JsonReader t = r.object("thermal");
-    t.only({"lambda_s", "lambda_l", "lambda_i", "c_s", "c_l", "c_i", "rho_s", "rho_l", "mixing"});
-    ThermalProperties th;
-    th.lambda_s = t.positive("lambda_s", "the solid conductivity (W/m/K)");
-    th.lambda_l = t.positive("lambda_l", "the water conductivity (W/m/K)");
-    th.lambda_i = t.positive("lambda_i", "the ice conductivity (W/m/K)");
-    th.c_s = t.positive("c_s", "the solid heat capacity (J/kg/K)");
-    th.c_l = t.positive("c_l", "the water heat capacity (J/kg/K)");
-    th.c_i = t.positive("c_i", "the ice heat capacity (J/kg/K)");
-    th.rho_s = t.positive("rho_s", "the solid density (kg/m^3)");
-    th.rho_l = t.positive("rho_l", "the water density (kg/m^3)");
-    th.rho_i = cc.rho_i;
-    const std::string mix = t.string("mixing", "\"geometric\" or \"arithmetic\"", "geometric");
-    if (mix == "geometric")
-      th.mixing = ConductivityMixing::geometric;
-    else if (mix == "arithmetic")
-      th.mixing = ConductivityMixing::arithmetic;
-    else
-      t.fail("mixing", "expected \"geometric\" or \"arithmetic\", got \"" + mix + "\"");
-    m.thermal = th;
-  }
+  if (r.has("thermal")) m.thermal = thermal_from_json(r.object("thermal"), cc.rho_i);
+
   if (r.has("hydraulic")) {
     const JsonReader h = r.object("hydraulic");
     h.only({"k0", "e0_k", "Ck", "gl", "Srmin", "Srmax", "n_over_Kl", "m"});

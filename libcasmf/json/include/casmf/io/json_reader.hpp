@@ -34,7 +34,8 @@ class JsonReader {
   [[noreturn]] void fail(const std::string& k, const std::string& what) const;
 
  private:
-  const nlohmann::json& at(const std::string& k) const;
+  // The value at k; a missing key fails with "missing: expected <what>".
+  const nlohmann::json& at(const std::string& k, const std::string& what = "") const;
   const nlohmann::json& j_;
   std::string file_, prefix_;
 };

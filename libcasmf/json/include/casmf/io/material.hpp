@@ -32,6 +32,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& file);
 Material load_material(const std::string& path);
 // The `sfcc` object of a material file (also used by SPH scenes); cc gives Tf, Lf and rho_i.
 FreezingCurve freezing_curve_from_json(const JsonReader& r, const ClausiusClapeyron& cc);
+// A material's "thermal" object (conductivities, heat capacities, densities, mixing law).
+ThermalProperties thermal_from_json(const JsonReader& t, double rho_i);
 // The inverse, for calibrated files: a complete material file.
 nlohmann::json material_to_json(const Material& m);
 
