@@ -10,6 +10,7 @@
 
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "outputs.hpp"
 
 namespace casmf::sph {
 
@@ -47,15 +48,7 @@ std::string vtu_text(const Model& m, const Mechanics& mech) {
   field("mode", [&](std::size_t i) { return int(F.mode[i]); });
   o << "</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
        "format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << P.x[0][i] << " " << P.x[1][i] << " 0\n";
-  o << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-       "format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << i << "\n";
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << i + 1 << "\n";
-  o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << "1\n";
-  o << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  vtu_points_and_cells(o, P.x[0], P.x[1], N);
   return o.str();
 }
 

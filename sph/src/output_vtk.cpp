@@ -8,6 +8,19 @@
 
 namespace casmf::sph {
 
+void vtu_points_and_cells(std::ostream& o, const std::vector<double>& x,
+                          const std::vector<double>& y, std::size_t N) {
+  for (std::size_t i = 0; i < N; ++i) o << x[i] << " " << y[i] << " 0\n";
+  o << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+       "format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << i << "\n";
+  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << i + 1 << "\n";
+  o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < N; ++i) o << "1\n";
+  o << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+}
+
 void OutputWriter::vtu(double t) {
   if (dir_.empty() || m_.scene.vtu_interval_s < 0.0) return;
   const auto& P = m_.P();
@@ -29,15 +42,7 @@ void OutputWriter::vtu(double t) {
   for (std::size_t i = 0; i < N; ++i) o << P.material[i] << "\n";
   o << "</DataArray>\n</PointData>\n<Points>\n<DataArray type=\"Float64\" "
        "NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << P.x[0][i] << " " << P.x[1][i] << " 0\n";
-  o << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-       "format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << i << "\n";
-  o << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << i + 1 << "\n";
-  o << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < N; ++i) o << "1\n";
-  o << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  vtu_points_and_cells(o, P.x[0], P.x[1], N);
   char name[64];
   std::snprintf(name, sizeof name, "particles/step_%05zu.vtu", vtus_.size());
   rewrite(name, o.str());

@@ -8,6 +8,11 @@
 
 namespace casmf::sph {
 
+// The Points and Cells sections (one vertex cell per particle) and the closing tags of a VTU
+// file whose PointData the caller has written.
+void vtu_points_and_cells(std::ostream& o, const std::vector<double>& x,
+                          const std::vector<double>& y, std::size_t N);
+
 class OutputWriter {
  public:
   OutputWriter(Model& m, std::string dir);
