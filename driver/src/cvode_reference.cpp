@@ -186,14 +186,7 @@ PathResult run_path_reference(const PathSpec& spec, const ReferenceOptions& opt)
     res.rows.push_back(w);
   };
   push(0, 0, eps, 0, 0, false, "elastic");
-  for (size_t k = 0; k < spec.stages.size(); ++k) {
-    StageOutcome so;
-    so.index = int(k) + 1;
-    so.type = stage_type_name(spec.stages[k].type);
-    so.name = spec.stages[k].name;
-    so.end = "not_run";
-    res.stages.push_back(so);
-  }
+  res.stages = not_run_outcomes(spec);
   SUNContext ctx;
   SUNContext_Create(nullptr, &ctx);
   N_Vector y = N_VNew_Serial(kN, ctx), atol = N_VNew_Serial(kN, ctx);

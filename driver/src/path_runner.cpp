@@ -413,14 +413,7 @@ PathResult Runner::run() {
   const double si0 = model_.suction(cur_.T);
   cur_.s = model_.initial_state(spec_.sig_star0, spec_.p0, std::max(spec_.s0, si0), spec_.e0, si0);
   push_row(res, 0, "elastic", 0);
-  for (size_t k = 0; k < spec_.stages.size(); ++k) {
-    StageOutcome so;
-    so.index = int(k) + 1;
-    so.type = stage_type_name(spec_.stages[k].type);
-    so.name = spec_.stages[k].name;
-    so.end = "not_run";
-    res.stages.push_back(so);
-  }
+  res.stages = not_run_outcomes(spec_);
   for (size_t k = 0; k < spec_.stages.size() && !res.failed; ++k) {
     const Stage& st = spec_.stages[k];
     const int si_idx = int(k) + 1;
@@ -614,6 +607,19 @@ PathResult Runner::run() {
 }
 
 }  // namespace
+
+std::vector<StageOutcome> not_run_outcomes(const PathSpec& spec) {
+  std::vector<StageOutcome> v;
+  for (size_t k = 0; k < spec.stages.size(); ++k) {
+    StageOutcome so;
+    so.index = int(k) + 1;
+    so.type = stage_type_name(spec.stages[k].type);
+    so.name = spec.stages[k].name;
+    so.end = "not_run";
+    v.push_back(so);
+  }
+  return v;
+}
 
 PathResult run_path(const PathSpec& spec, const RunOptions& opt) {
   Runner r(spec, opt);

@@ -122,6 +122,8 @@ struct RunOptions {
   double substep_tolerance = -1.0;   // >= 0: overrides every stage's substep_tolerance (0: off)
 };
 PathResult run_path(const PathSpec& spec, const RunOptions& opt = {});
+// One outcome per stage, each "not_run" until the stage runs.
+std::vector<StageOutcome> not_run_outcomes(const PathSpec& spec);
 
 // Stage controls at the start of a stage (shared with the CVODE reference).
 struct StagePlan {
