@@ -74,11 +74,7 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
     }
     t = land ? times[k] : t + dt;
     ++res.steps;
-    while (k < times.size() && t >= times[k] * (1.0 - 1e-14)) {
-      on_event(k, times[k]);
-      ++k;
-    }
-    progress(t, res.steps);
+    fire_events(t, res.steps, times, k, on_event, progress);
   }
   res.sim_time = t;
 }

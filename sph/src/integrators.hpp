@@ -11,6 +11,16 @@ namespace casmf::sph {
 using EventFn = std::function<void(std::size_t, double)>;
 using ProgressFn = std::function<void(double, long)>;
 
+// Fires every event whose time the clock t has reached (k: the next event) and reports progress.
+inline void fire_events(double t, long steps, const std::vector<double>& times, std::size_t& k,
+                        const EventFn& on_event, const ProgressFn& progress) {
+  while (k < times.size() && t >= times[k] * (1.0 - 1e-14)) {
+    on_event(k, times[k]);
+    ++k;
+  }
+  progress(t, steps);
+}
+
 void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_event,
                   const ProgressFn& progress, RunResult& res);
 // Rigid thermal-hydraulic scenes: explicit heat, then pore water (explicit or TPI) per step.

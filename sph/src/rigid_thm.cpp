@@ -119,11 +119,7 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
     ++res.steps;
     if (hs.shepard_every > 0 && res.steps % hs.shepard_every == 0) W.shepard();
     t = land ? times[k] : t + dt;
-    while (k < times.size() && t >= times[k] * (1.0 - 1e-14)) {
-      on_event(k, times[k]);
-      ++k;
-    }
-    progress(t, res.steps);
+    fire_events(t, res.steps, times, k, on_event, progress);
   }
   res.sim_time = t;
 }
