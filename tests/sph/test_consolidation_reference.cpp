@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "casmf/sph/consolidation_reference.hpp"
@@ -68,6 +70,12 @@ void march(int steps, double dt, int& done, Step step) {
   }
 }
 
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2e", v);
+  return b;
+}
+
 double simpson(const std::function<double(double)>& f, double a, double b, int n) {
   const double h = (b - a) / n;
   double s = f(a) + f(b);
@@ -97,6 +105,7 @@ TEST(ConsolidationUnitColumn, SeriesAndImagesAgree) {
       worst = std::max({worst, std::abs(s.f - i.f), std::abs(s.F - i.F)});
     }
   EXPECT_LT(worst, 1e-12);
+  RecordProperty("series_minus_images", sci(worst));
 }
 
 TEST(ConsolidationTerzaghi, DegreeMatchesClassicValues) {
@@ -151,16 +160,14 @@ TEST(ConsolidationTerzaghi, CompressibleWaterAgainstCrankNicolson) {
   const double dTv = 1e-4, dt = tz.time_for_Tv(dTv);
   ColumnFD fd(s.L, N, tz.c_v(), tz.B() * s.q, 0.0);
   int done = 0;
-  double worst = 0.0;
   for (double Tv : {0.05, 0.2, 1.0}) {
     march(int(std::lround(Tv / dTv)), dt, done, [&](double h, double th) { fd.step(h, th); });
     double e = 0.0;
     for (int i = 0; i <= N; ++i)
       e = std::max(e, std::abs(fd.u()[i] - tz.pl(fd.y(i), tz.time_for_Tv(Tv))));
     EXPECT_LT(e / s.q, 1e-4) << "Tv = " << Tv;
-    worst = std::max(worst, e / s.q);
+    RecordProperty("pl_error_over_q_Tv" + std::to_string(Tv), sci(e / s.q));
   }
-  RecordProperty("max_pl_error_over_q", std::to_string(worst));
 }
 
 namespace {
@@ -202,7 +209,6 @@ TEST(ConsolidationThermoelastic, AgainstCoupledCrankNicolson) {
   const double dTv = 1e-4, dt = te.time_for_Tv(dTv);
   CoupledFD fd(te, N);
   int done = 0;
-  double worst_T = 0.0, worst_p = 0.0, worst_u = 0.0;
   for (double Tv : {0.1, 1.0, 5.0}) {
     march(int(std::lround(Tv / dTv)), dt, done, [&](double h, double th) { fd.step(h, th); });
     const double t = te.time_for_Tv(Tv);
@@ -218,13 +224,11 @@ TEST(ConsolidationThermoelastic, AgainstCoupledCrankNicolson) {
     EXPECT_LT(eT / s.dT0, 1e-4) << "Tv = " << Tv;
     EXPECT_LT(ep / s.q, 1e-4) << "Tv = " << Tv;
     EXPECT_LT(eu / umax, 1e-3) << "Tv = " << Tv;
-    worst_T = std::max(worst_T, eT / s.dT0);
-    worst_p = std::max(worst_p, ep / s.q);
-    worst_u = std::max(worst_u, eu / umax);
+    const std::string at = "_Tv" + std::to_string(Tv);
+    RecordProperty("theta_error_over_dT0" + at, sci(eT / s.dT0));
+    RecordProperty("pl_error_over_q" + at, sci(ep / s.q));
+    RecordProperty("uy_error_over_max_uy" + at, sci(eu / umax));
   }
-  RecordProperty("max_theta_error_over_dT0", std::to_string(worst_T));
-  RecordProperty("max_pl_error_over_q", std::to_string(worst_p));
-  RecordProperty("max_uy_error_over_max_uy", std::to_string(worst_u));
 }
 
 TEST(ConsolidationThermoelastic, EqualDiffusivitiesAreContinuous) {
