@@ -114,8 +114,7 @@ TEST(ConsolidationTerzaghi, DegreeMatchesClassicValues) {
   EXPECT_NEAR(terzaghi_degree(0.5), 0.763950330743849, 1e-13);
   EXPECT_NEAR(1.0 - unit_column_series(0.0, 1e-3).F, std::sqrt(4e-3 / kPi), 1e-6);
   const double Tv = 2.0;
-  EXPECT_NEAR(terzaghi_degree(Tv), 1.0 - 8.0 / (kPi * kPi) * std::exp(-kPi * kPi * Tv / 4.0),
-              1e-9);
+  EXPECT_NEAR(terzaghi_degree(Tv), 1.0 - 8.0 / (kPi * kPi) * std::exp(-kPi * kPi * Tv / 4.0), 1e-9);
 }
 
 TEST(ConsolidationTerzaghi, StartAndDrainedTop) {
@@ -127,7 +126,8 @@ TEST(ConsolidationTerzaghi, StartAndDrainedTop) {
     EXPECT_NEAR(tz.pl(0.5 * s.L, 0.0), p0, 1e-12 * s.q);
     EXPECT_NEAR(tz.pl(0.5 * s.L, tz.time_for_Tv(1e-6)), p0, 1e-12 * s.q);
     EXPECT_NEAR(tz.pl(0.0, tz.time_for_Tv(1e-3)), p0, 1e-12 * s.q);
-    for (double Tv : {1e-4, 0.05, 1.0}) EXPECT_NEAR(tz.pl(s.L, tz.time_for_Tv(Tv)), 0.0, 1e-12 * s.q);
+    for (double Tv : {1e-4, 0.05, 1.0})
+      EXPECT_NEAR(tz.pl(s.L, tz.time_for_Tv(Tv)), 0.0, 1e-12 * s.q);
     // instantaneous settlement: the skeleton carries q - p0 at once
     EXPECT_NEAR(tz.uy(s.L, 0.0), -(s.q - p0) * s.L / tz.M(), 1e-12 * s.q * s.L / tz.M());
   }

@@ -30,13 +30,13 @@ double constrained_modulus(double E, double nu);
 double bulk_modulus(double E, double nu);
 
 struct TerzaghiSpec {
-  double L = 1.0;        // column height (m)
-  double q = 1e3;        // surcharge on the top from t = 0 (Pa)
+  double L = 1.0;  // column height (m)
+  double q = 1e3;  // surcharge on the top from t = 0 (Pa)
   double E = 1e7, nu = 0.3;
-  double k = 1e-8;       // hydraulic conductivity (m/s)
+  double k = 1e-8;  // hydraulic conductivity (m/s)
   double gamma_w = 9810.0;
-  double n = 0.4;        // porosity
-  double Kl = 0.0;       // water bulk modulus (Pa); 0 or infinity: incompressible
+  double n = 0.4;   // porosity
+  double Kl = 0.0;  // water bulk modulus (Pa); 0 or infinity: incompressible
 };
 
 // Terzaghi with storage S = 1/M + n/Kl: S dpl/dt = (k/gamma_w) d2pl/dy2 after the jump to
