@@ -264,8 +264,9 @@ TEST_F(CheckpointFile, HeaderRoundTrips) {
 TEST_F(CheckpointFile, EveryTruncationIsDetected) {
   const fs::path p = small_checkpoint();
   const std::string full = read_bytes(p);
-  const fs::path cut = dir_ / "cut.ckpt";
   for (std::size_t n = 0; n < full.size(); ++n) {
+    // A new file each time: rewriting one in place makes ext4 flush it on close, which is slow.
+    const fs::path cut = dir_ / ("cut_" + std::to_string(n) + ".ckpt");
     write_bytes(cut, full.substr(0, n));
     const std::string msg = read_error(cut);
     ASSERT_FALSE(msg.empty()) << "a file cut to " << n << " of " << full.size() << " bytes read";
@@ -277,13 +278,15 @@ TEST_F(CheckpointFile, EveryTruncationIsDetected) {
   // Cut inside the values of a record: the record is named.
   const std::size_t at = full.find("phase");
   ASSERT_NE(at, std::string::npos);
+  const fs::path cut = dir_ / "cut.ckpt";
   write_bytes(cut, full.substr(0, at + 5 + 1 + 8 + 1));  // name, tag, count, 1 of 3 bytes
   EXPECT_NE(read_error(cut).find("truncated at record 'phase'"), std::string::npos)
       << read_error(cut);
   // Only the checksum missing.
-  write_bytes(cut, full.substr(0, full.size() - 8));
-  EXPECT_NE(read_error(cut).find("truncated in the trailing checksum"), std::string::npos)
-      << read_error(cut);
+  const fs::path cut2 = dir_ / "cut2.ckpt";
+  write_bytes(cut2, full.substr(0, full.size() - 8));
+  EXPECT_NE(read_error(cut2).find("truncated in the trailing checksum"), std::string::npos)
+      << read_error(cut2);
 }
 
 TEST_F(CheckpointFile, EveryFlippedByteIsDetected) {
@@ -295,10 +298,10 @@ TEST_F(CheckpointFile, EveryFlippedByteIsDetected) {
                             6));
   ASSERT_NE(record_t, std::string::npos);
   const std::size_t values = record_t + 4 + 1 + 1 + 8;  // the first value of record T
-  const fs::path bad = dir_ / "flipped.ckpt";
   for (std::size_t i = 0; i < full.size(); ++i) {
     std::string b = full;
     b[i] = static_cast<char>(b[i] ^ 0x10);
+    const fs::path bad = dir_ / ("flipped_" + std::to_string(i) + ".ckpt");
     write_bytes(bad, b);
     const std::string msg = read_error(bad);
     ASSERT_FALSE(msg.empty()) << "a file with byte " << i << " flipped read";
@@ -312,11 +315,13 @@ TEST_F(CheckpointFile, EveryFlippedByteIsDetected) {
   for (const std::size_t i : {values, values + 31, std::size_t{20}, full.size() - 1}) {
     std::string b = full;
     b[i] = static_cast<char>(b[i] ^ 0x01);
+    const fs::path bad = dir_ / ("flipped_1_" + std::to_string(i) + ".ckpt");
     write_bytes(bad, b);
     EXPECT_NE(read_error(bad).find(": checksum mismatch, the file is corrupt"), std::string::npos)
         << i << ": " << read_error(bad);
   }
   // Bytes appended after the checksum.
+  const fs::path bad = dir_ / "appended.ckpt";
   write_bytes(bad, full + "junk");
   EXPECT_NE(read_error(bad).find("checksum mismatch"), std::string::npos) << read_error(bad);
 }
