@@ -301,15 +301,15 @@ CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
 
   for (std::uint64_t i = 0; i < n_records; ++i) {
     const std::string ordinal = "#" + std::to_string(i + 1) + " of " + std::to_string(n_records);
-    need(4, "at record " + ordinal + " (its name length)");
+    need(4, "at record " + ordinal + ", in its name length");
     const std::uint32_t name_bytes = load<std::uint32_t>(bytes_, pos);
     pos += 4;
-    need(name_bytes, "at record " + ordinal + " (its name)");
+    need(name_bytes, "at record " + ordinal + ", in its name");
     Record r;
     r.name.assign(bytes_.data() + pos, name_bytes);
     pos += name_bytes;
     const std::string quoted = "'" + r.name + "'";
-    need(1 + 8, "at record " + quoted + " (its type and count)");
+    need(1 + 8, "at record " + quoted + ", in its type and count");
     const auto tag = static_cast<std::uint8_t>(bytes_[pos]);
     pos += 1;
     r.count = load<std::uint64_t>(bytes_, pos);
