@@ -14,6 +14,7 @@
 #include "casmf/driver/path.hpp"
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/output.hpp"
+#include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
@@ -75,6 +76,41 @@ int check_scene(sph::Model& m) {
   return 0;
 }
 
+// A coupled scene: counts, the three step limits, the macro step and the projected cost.
+int check_coupled(sph::Model& m) {
+  const sph::Scene& s = m.scene;
+  const sph::CouplingSpec& c = *s.coupling;
+  sph::Mechanics& mech = *m.mech;
+  std::size_t count[5] = {0, 0, 0, 0, 0};
+  for (auto md : mech.fields().mode) ++count[int(md)];
+  const double dt_m = c.dt_m > 0.0 ? c.dt_m : mech.stable_dt();
+  const sph::StepLimits L = sph::step_limits(m);
+  const bool tpi = m.hydro && s.hydraulic->integrator == "tpi";
+  const double water = m.hydro && !tpi ? m.hydro->explicit_limit(m.h) : INFINITY;
+  double dt_h = std::min({c.dt_h_max, c.scale_max * c.mech_steps * dt_m, water});
+  if (s.thermal) dt_h = std::min(dt_h, L.dt);
+  const double nsub = dt_h <= c.mech_steps * dt_m ? std::ceil(dt_h / dt_m - 1e-9) : c.mech_steps;
+  const auto t0 = Clock::now();
+  for (int k = 0; k < 3; ++k) mech.step(dt_m);
+  const double per_mech = std::chrono::duration<double>(Clock::now() - t0).count() / 3.0;
+  auto lim = [](double v) { return std::isfinite(v) ? std::to_string(v) : std::string("n/a"); };
+  std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
+  std::printf(
+      "particles: %zu real (%zu mirror, %zu dummy for heat and water); solid: %zu free, "
+      "%zu driven, %zu no-slip, %zu free-slip, %zu load\n",
+      m.P().n_real, m.built.n_mirror, m.built.n_dummy, count[0], count[1], count[2], count[3],
+      count[4]);
+  std::printf("time-step limits (s): solid %.4g, water %s (%s), heat %s\n", dt_m,
+              lim(water).c_str(), m.hydro ? s.hydraulic->integrator.c_str() : "no hydraulics",
+              s.thermal ? lim(L.dt).c_str() : "n/a (no heat)");
+  const double macro = std::ceil(s.end_s / dt_h);
+  std::printf(
+      "macro step %.4g s with %.0f mechanical steps (time scaling %.3g); projected %.0f "
+      "macro steps, %.3g s wall (mechanics %.3g s per step measured)\n",
+      dt_h, nsub, dt_h / (nsub * dt_m), macro, macro * nsub * per_mech, per_mech);
+  return 0;
+}
+
 // A mechanical scene: leap-frog to the end time; probes, VTU and summary.json in --out.
 int run_mechanical_scene(sph::Model& m, const Args& a, const std::string& file) {
   if (a.flag("check")) {
@@ -119,8 +155,9 @@ int run_sph(const std::vector<std::string>& argv) {
   const std::string file = a.positional[0];
   const sph::Scene s = sph::load_scene(file, overrides(a));
   auto m = sph::build_model(s);
+  if (a.flag("check") && m->mech) return check_coupled(*m);
   if (a.flag("check") && !s.mechanical) return check_scene(*m);
-  if (s.mechanical) return run_mechanical_scene(*m, a, file);
+  if (s.mechanical && !m->mech) return run_mechanical_scene(*m, a, file);
   sph::RunOptions o;
   o.out_dir = a.option("out", default_out("sph", file));
   o.progress = !a.flag("quiet");

@@ -35,13 +35,13 @@ HydraulicKernel::HydraulicKernel(Particles<2>& P, const NeighbourList& L, const 
 }
 
 void HydraulicKernel::apply_mirrors(std::vector<double>& p) const {
-  const double gw = s_.gamma_w();
+  const double gh = s_.head_gamma();
   for (std::size_t i = P_.n_real; i < P_.size(); ++i) {
     const std::int32_t src = P_.source[i];
     if (mode_[i] == 2)
       p[i] = 2.0 * drained_pl_[i] - p[src];
     else
-      p[i] = p[src] + gw * (P_.x[1][src] - P_.x[1][i]);
+      p[i] = p[src] + gh * (P_.x[1][src] - P_.x[1][i]);
   }
 }
 
@@ -95,7 +95,7 @@ double HydraulicKernel::source(std::size_t i) const {
 
 void HydraulicKernel::pairs(std::size_t i, const std::vector<double>& p, double& sumA, double& num,
                             double& E, double* bA, double* bphi) const {
-  const double gw = s_.gamma_w();
+  const double gw = s_.head_gamma();  // the elevation term of the head (0: excess pressure)
   const double ki = k[i], yi = P_.x[1][i], phi_i = p[i] + gw * yi;
   double g0 = 0.0, g1 = 0.0, ba = 0.0, bp = 0.0;
   sumA = num = 0.0;
@@ -146,7 +146,7 @@ void HydraulicKernel::explicit_step(double dt) {
     const double rhs = num - sumA * pl[i] - E + gw * source(std::size_t(i));
     const double C = storage(std::size_t(i));
     work_[i] = pl[i] + dt * rhs / (gw * C);
-    inflow += P_.V[i] * (bp - ba * (pl[i] + gw * P_.x[1][i])) / gw * dt;
+    inflow += P_.V[i] * (bp - ba * (pl[i] + s_.head_gamma() * P_.x[1][i])) / gw * dt;
     stored += P_.V[i] * C * (work_[i] - pl[i]);
   }
   inflow_volume += inflow;
@@ -187,7 +187,7 @@ void HydraulicKernel::tpi_step(double dt) {
       const double den = sumA + c;
       work_[i] = den > 0.0 ? (num - E + gw * source(std::size_t(i)) + c * base) / den : pl[i];
       // boundary flux with the pair difference of the update, phi*_j - phi_i^{n+1}
-      if (last) fl += P_.V[i] * (bp - ba * (work_[i] + gw * P_.x[1][i])) / gw * dt;
+      if (last) fl += P_.V[i] * (bp - ba * (work_[i] + s_.head_gamma() * P_.x[1][i])) / gw * dt;
     }
     if (last) inflow = fl;
     pl_prev = pl;

@@ -12,10 +12,16 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (!root.has("hydraulic"))
     root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
   const JsonReader r = root.object("hydraulic");
-  r.only({"integrator", "alpha", "sweeps", "tpi_storage", "Kl_Pa", "g_m_s2", "rho_l_kg_m3",
-          "Cs_u_1_Pa", "negative_pressure_stabilisation", "dT_tol_K", "thaw_front_impermeable",
-          "shepard_every", "cfl", "dt_max_s", "materials", "boundaries", "ponding", "initial",
-          "reference"});
+  r.only({"elevation_head", "integrator",
+          "alpha",          "sweeps",
+          "tpi_storage",    "Kl_Pa",
+          "g_m_s2",         "rho_l_kg_m3",
+          "Cs_u_1_Pa",      "negative_pressure_stabilisation",
+          "dT_tol_K",       "thaw_front_impermeable",
+          "shepard_every",  "cfl",
+          "dt_max_s",       "materials",
+          "boundaries",     "ponding",
+          "initial",        "reference"});
   HydraulicSpec h;
   h.integrator = r.string("integrator", "\"tpi\" or \"explicit\"", "tpi");
   if (h.integrator != "tpi" && h.integrator != "explicit")
@@ -60,8 +66,9 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   }
   for (const HeatMaterial& hm : s.materials) {
     if (!m.has(hm.name)) m.fail(hm.name, "missing: expected the permeability of this material");
-    if (!hm.mixture)
-      m.fail(hm.name, "hydraulic materials need a porosity (a mixture material, not rho_c_J_m3K)");
+    if (!(hm.porosity > 0.0))
+      m.fail(hm.name,
+             "hydraulic materials need a porosity: give \"porosity\" in materials." + hm.name);
     const JsonReader e = m.object(hm.name);
     e.only({"k_m_s", "k_frozen_m_s", "permeability"});
     HydraulicMaterial hmat;
@@ -126,6 +133,7 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
       h.boundaries.push_back(hb);
     }
   }
+  h.elevation_head = r.boolean("elevation_head", true);
   if (r.has("ponding")) {
     const JsonReader p = r.object("ponding");
     p.only({"boundary", "head_m"});

@@ -26,6 +26,9 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
 // Rigid thermal-hydraulic scenes: explicit heat, then pore water (explicit or TPI) per step.
 void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on_event,
                    const ProgressFn& progress, RunResult& res);
+// Coupled scenes: the double-scale loop (coupling.hpp).
+void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_event,
+                 const ProgressFn& progress, RunResult& res);
 void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,
                const ProgressFn& progress, RunResult& res);
 

@@ -111,10 +111,29 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
         add(x, y, mat, mode, nrm, w.body);
       }
   }
+  if (spec_.surcharge != 0.0) {  // load layers above the top, within the body's width
+    const auto& bx = s.bodies[spec_.surcharge_body].box;
+    const long n = std::lround((bx[2] - bx[0]) / dx);
+    for (int k = 0; k < 3; ++k)
+      for (long t = 0; t < n; ++t)
+        add(bx[0] + (t + 0.5) * dx, bx[3] + (k + 0.5) * dx, s.bodies[spec_.surcharge_body].material,
+            MechMode::load, {0, 1}, spec_.surcharge_body);
+  }
   const std::size_t N = P.size();
-  // wall partners: the nearest body particle
+  // the load prescription also holds for wall particles above the loaded top (the corners):
+  // copying the corner particle's vertical stress there feeds it back onto the particle and
+  // grows an instability at the corners (measured)
+  F_.loaded.assign(N, 0);
+  if (spec_.surcharge != 0.0) {
+    const auto& bx = s.bodies[spec_.surcharge_body].box;
+    for (std::size_t i = n_body; i < N; ++i)
+      if (F_.mode[i] == MechMode::load || P.x[1][i] > bx[3]) F_.loaded[i] = 1;
+  }
+  // wall and load partners: the nearest body particle
   for (std::size_t i = n_body; i < N; ++i) {
-    if (F_.mode[i] != MechMode::no_slip && F_.mode[i] != MechMode::free_slip) continue;
+    if (F_.mode[i] != MechMode::no_slip && F_.mode[i] != MechMode::free_slip &&
+        F_.mode[i] != MechMode::load)
+      continue;
     double best = INFINITY;
     for (std::size_t j = 0; j < n_body; ++j) {
       const double d = std::hypot(P.x[0][j] - P.x[0][i], P.x[1][j] - P.x[1][i]);
@@ -143,18 +162,22 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
     F_.m[i] = mm.rho * P.V[i];
     F_.v[0][i] = I.v[0];
     F_.v[1][i] = I.v[1];
-    F_.si[i] = I.si;
+    // thermal scenes: the suction follows the temperature (the library's relation)
+    const bool si_of_T =
+        s.thermal && P.thermal() && i < P.n_real && mm.type == MechMaterialSpec::Type::casmf;
+    F_.si[i] = si_of_T ? mm.model->suction(P.T[i]) : I.si;
     Vec6 sig = Vec6::Zero();
     sig.head<3>().setConstant(-I.p_star);
     if (mm.type == MechMaterialSpec::Type::casmf) {
       double p0 = !std::isnan(I.p0) ? I.p0 : !std::isnan(mm.p0) ? mm.p0 : mm.OCR * I.p_star;
-      const double s0 = std::max(!std::isnan(I.s0) ? I.s0 : mm.s0, I.si);
+      const double s0 = std::max(!std::isnan(I.s0) ? I.s0 : mm.s0, F_.si[i]);
       const double e0 = !std::isnan(I.e0) ? I.e0 : mm.e0;
       if (std::isnan(p0) || std::isnan(s0) || std::isnan(e0))
         throw std::runtime_error(s.file +
                                  ": mechanical.initial: give p0_Pa, s0_Pa and e0 (the "
                                  "material file has no initial_state for them)");
-      F_.state[i] = mm.model->initial_state(sig, p0, s0, e0, I.si);
+      F_.state[i] = mm.model->initial_state(sig, p0, s0, e0, F_.si[i]);
+      F_.Sr[i] = mm.model->saturation(F_.si[i]);
     } else {
       F_.state[i].sig = sig;
     }
@@ -189,6 +212,7 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
   eta_ = spec_.eta_damping;
   skin_ = spec_.skin_over_dx > 0.0 ? spec_.skin_over_dx * dx : 0.0;
   radius_ = K.support() + skin_;
+  copy_partner_stress();
   rebuild();
 }
 
@@ -233,13 +257,14 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
   const double r2 = K.support() * K.support();
   const double max_cond = m_.scene.max_condition;
   const bool refresh_c = step_ % 20 == 0;
+  const bool thermal = !F_.T_n.empty();
   std::vector<Vec6> deps(N, Vec6::Zero());
   std::vector<double> spin(N, 0.0);
   const double t0 = omp_get_wtime();
 #pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
   for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
     const std::size_t i = std::size_t(ii);
-    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    if (!integrated(F_.mode[i])) continue;
     double M[2][2] = {{0, 0}, {0, 0}}, G[2][2] = {{0, 0}, {0, 0}};
     for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
       const std::int32_t j = nbr_.index[k];
@@ -286,7 +311,7 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
               : c2_max) if (std::int64_t(N) > parallel_threshold)
   for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
     const std::size_t i = std::size_t(ii);
-    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    if (!integrated(F_.mode[i])) continue;
     MaterialState& st = F_.state[i];
     if (spec_.jaumann && spin[i] != 0.0) {
       // sigma <- Q sigma Q^T with Q = exp(W dt), W = [[0, w], [-w, 0]]: exact for rigid spin
@@ -304,15 +329,23 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
       const double G = mm.E / (2.0 * (1.0 + mm.nu));
       const double lam = mm.E * mm.nu / ((1.0 + mm.nu) * (1.0 - 2.0 * mm.nu));
       const double tv = deps[i][0] + deps[i][1] + deps[i][2];
-      for (int k = 0; k < 3; ++k) st.sig[k] += lam * tv + 2.0 * G * deps[i][k];
+      // thermal strain alpha_T dT / 3 per normal component: K alpha_T dT off each normal stress
+      const double th =
+          thermal ? (lam + 2.0 * G / 3.0) * mm.alpha_T * (F_.T_np1[i] - F_.T_n[i]) : 0.0;
+      for (int k = 0; k < 3; ++k) st.sig[k] += lam * tv + 2.0 * G * deps[i][k] - th;
       for (int k = 3; k < 6; ++k) st.sig[k] += 2.0 * G * deps[i][k];
       F_.status[i] = std::uint8_t(Status::elastic);
       continue;
     }
     StepInput in;
     in.deps = deps[i];
-    in.prescribed_suction = true;
-    in.si_n = in.si_np1 = F_.si[i];
+    if (thermal) {  // the library owns the suction and the thermal strain
+      in.T_n = F_.T_n[i];
+      in.T_np1 = F_.T_np1[i];
+    } else {
+      in.prescribed_suction = true;
+      in.si_n = in.si_np1 = F_.si[i];
+    }
     IntegrateOptions opt;
     opt.tangent = refresh_c;
     const StepResult r = mm.model->integrate(st, in, opt);
@@ -327,6 +360,7 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
     }
     st = r.state;
     F_.Sr[i] = r.Sr;
+    F_.si[i] = r.si;
     if (refresh_c)
       c2_max = std::max(c2_max, std::max(r.tangent(0, 0), r.tangent(1, 1)) / F_.rho[i]);
   }
@@ -344,16 +378,29 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
   }
   // volumes and densities follow the strain
   for (std::size_t i = 0; i < N; ++i) {
-    if (F_.mode[i] == MechMode::no_slip || F_.mode[i] == MechMode::free_slip) continue;
+    if (!integrated(F_.mode[i])) continue;
     P.V[i] *= 1.0 + deps[i][0] + deps[i][1];
     F_.rho[i] = F_.m[i] / P.V[i];
   }
-  // walls carry the stress (and density) of their partners
-  for (std::size_t i = 0; i < N; ++i)
-    if (F_.partner[i] >= 0) {
-      F_.state[i].sig = F_.state[F_.partner[i]].sig;
-      F_.rho[i] = F_.rho[F_.partner[i]];
+  copy_partner_stress();
+}
+
+// Walls carry the stress, pore pressure and saturation (and density) of their partners; load
+// particles too, with the prescribed vertical stress.
+void Mechanics::copy_partner_stress() {
+  const std::size_t N = F_.mode.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::int32_t p = F_.partner[i];
+    if (p < 0) continue;
+    F_.state[i].sig = F_.state[p].sig;
+    F_.rho[i] = F_.rho[p];
+    F_.pl[i] = F_.pl[p];
+    F_.Sr[i] = F_.Sr[p];
+    if (F_.loaded[i]) {  // total sigma_yy = sig*_yy - Sr pl = -q, no shear
+      F_.state[i].sig[1] = -spec_.surcharge + F_.Sr[i] * F_.pl[i];
+      F_.state[i].sig[3] = 0.0;
     }
+  }
 }
 
 // Momentum in mass form (design page section 4) for the free particles.
@@ -370,7 +417,7 @@ void Mechanics::momentum() {
   for (std::size_t i = 0; i < N; ++i) {
     const double ir2 = 1.0 / (F_.rho[i] * F_.rho[i]);
     const Vec6& sg = F_.state[i].sig;
-    // total stress sigma = sigma* - Sr pl I; pl = 0 until the hydraulic join (Sr from there)
+    // total stress sigma = sigma* - Sr pl I
     const double spl = F_.Sr[i] * F_.pl[i];
     S[i] = {(sg[0] - spl) * ir2, (sg[1] - spl) * ir2, sg[3] * ir2};
     if (spec_.eps_stress <= 0.0) continue;
@@ -448,6 +495,9 @@ void Mechanics::step(double dt) {
   for (std::size_t i = 0; i < N; ++i) {
     if (F_.mode[i] == MechMode::no_slip) {
       F_.v[0][i] = F_.v[1][i] = 0.0;
+    } else if (F_.mode[i] == MechMode::load) {
+      F_.v[0][i] = F_.v[0][F_.partner[i]];
+      F_.v[1][i] = F_.v[1][F_.partner[i]];
     } else if (F_.mode[i] == MechMode::free_slip) {
       const std::int32_t p = F_.partner[i];
       const auto& n = F_.normal[i];

@@ -42,7 +42,7 @@ Side side_of(const JsonReader& r) {
 }
 
 MechMaterialSpec read_mech_material(const JsonReader& r, const std::string& dir) {
-  r.only({"model", "file", "Sr", "E_Pa", "nu", "rho_kg_m3"});
+  r.only({"model", "file", "Sr", "E_Pa", "nu", "rho_kg_m3", "alpha_T_1_K"});
   MechMaterialSpec m;
   const std::string model = r.string("model", "\"casm-f\" or \"elastic\"", "casm-f");
   m.rho = r.number("rho_kg_m3", "the density (kg/m^3)", 2000.0);
@@ -56,11 +56,13 @@ MechMaterialSpec read_mech_material(const JsonReader& r, const std::string& dir)
     if (!r.has("nu")) r.fail("nu", "missing: expected Poisson's ratio (-)");
     m.nu = r.number("nu", "Poisson's ratio (-)");
     if (!(m.nu > -1.0 && m.nu < 0.5)) r.fail("nu", "expected -1 < nu < 0.5 (-)");
+    m.alpha_T = r.number("alpha_T_1_K", "the volumetric thermal expansion (1/K)", 0.0);
+    if (!(m.alpha_T >= 0.0)) r.fail("alpha_T_1_K", "expected >= 0 (1/K)");
     return m;
   }
   if (model != "casm-f")
     r.fail("model", "expected \"casm-f\" or \"elastic\", got \"" + model + "\"");
-  for (const char* k : {"E_Pa", "nu"})
+  for (const char* k : {"E_Pa", "nu", "alpha_T_1_K"})
     if (r.has(k)) r.fail(k, "not allowed with model \"casm-f\" (the material file gives it)");
   if (!r.has("file")) r.fail("file", "missing: expected a casm-f material file");
   std::filesystem::path p = r.string("file", "a material file");
@@ -107,7 +109,7 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
   const JsonReader r = scene.object("mechanical");
   r.only({"materials", "initial", "gravity_m_s2", "artificial_viscosity", "artificial_stress",
           "damping", "gravity_loading", "cfl", "jaumann", "neighbour_skin_over_dx", "walls",
-          "driven"});
+          "driven", "surcharge"});
   auto spec = std::make_shared<MechanicalSpec>();
   std::vector<std::string> mat_names(index.size()), body_names;
   for (const auto& [n, i] : index) mat_names[i] = n;
@@ -252,6 +254,16 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
       ds.whole_body = d.boolean("whole_body", false);
       spec->driven.push_back(ds);
     }
+  }
+  if (r.has("surcharge")) {
+    const JsonReader q = r.object("surcharge");
+    q.only({"body", "pressure_Pa"});
+    spec->surcharge_body = index_of(q, "body", "body", body_names);
+    if (s.bodies[spec->surcharge_body].polygon)
+      q.fail("body", "a surcharge needs a rectangular body");
+    if (!q.has("pressure_Pa"))
+      q.fail("pressure_Pa", "missing: expected the surcharge on the top (Pa, compression +)");
+    spec->surcharge = q.number("pressure_Pa", "the surcharge on the top (Pa, compression +)");
   }
   return spec;
 }

@@ -3,6 +3,7 @@
 
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
+#include "casmf/sph/mechanics.hpp"
 #include "outputs.hpp"
 
 namespace casmf::sph {
@@ -16,6 +17,11 @@ OutputWriter::OutputWriter(Model& m, std::string dir) : m_(m), dir_(std::move(di
     fields_.push_back("Si");
   }
   if (m.hydro) fields_.push_back("pl_Pa");
+  if (m.mech) {
+    for (const char* f : {"ux_m", "uy_m", "p_star_Pa", "q_Pa", "eq_p", "si_Pa"})
+      fields_.push_back(f);
+    if (m.hydro) fields_.push_back("pi_Pa");
+  }
   profiles_.precision(10);
   probes_.precision(10);
   profiles_ << "profile,time,x,y";
@@ -47,13 +53,33 @@ OutputWriter::OutputWriter(Model& m, std::string dir) : m_(m), dir_(std::move(di
 std::vector<std::vector<double>> OutputWriter::field_values() const {
   const auto& P = m_.P();
   std::vector<std::vector<double>> v(fields_.size(), std::vector<double>(P.size()));
+  std::size_t n_heat = 1;  // T_C [, Sr, Si] [, pl_Pa]: the fields before the mechanical ones
+  while (n_heat < fields_.size() && fields_[n_heat] != "ux_m") ++n_heat;
   for (std::size_t i = 0; i < P.size(); ++i) {
     v[0][i] = P.T[i] - kZeroCelsius;
     if (fields_.size() > 1 && fields_[1] == "Sr") {
       v[1][i] = m_.heat->Sr[i];
       v[2][i] = 1.0 - m_.heat->Sr[i];
     }
-    if (m_.hydro) v.back()[i] = m_.hydro->pl[i];
+    if (m_.hydro) v[n_heat - 1][i] = m_.hydro->pl[i];
+  }
+  if (!m_.mech) return v;
+  // mechanical fields of the real particles; mirrors take their source's, dummies zero
+  const MechFields& F = m_.mech->fields();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const std::int64_t j = i < P.n_real                ? std::int64_t(i)
+                           : P.kind[i] == Kind::mirror ? P.source[i]
+                                                       : -1;
+    std::size_t f = n_heat;
+    auto put = [&](double x) { v[f++][i] = j >= 0 ? x : 0.0; };
+    const std::size_t jj = j >= 0 ? std::size_t(j) : 0;
+    put(F.u[0][jj]);
+    put(F.u[1][jj]);
+    put(m_.mech->p_star(jj));
+    put(m_.mech->q(jj));
+    put(F.state[jj].eq_p);
+    put(F.si[jj]);
+    if (m_.hydro) put(m_.hydro->pl[i] + F.si[jj]);  // pi = pl + si (design page section 3)
   }
   return v;
 }

@@ -7,6 +7,7 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/material.hpp"
+#include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
 
 namespace casmf::sph {
@@ -82,9 +83,12 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
   m.name = name;
   if (r.has("rho_c_J_m3K")) {
     // constant model (verification problems)
-    for (const char* k : {"file", "porosity", "thermal", "sfcc"})
+    for (const char* k : {"file", "thermal", "sfcc"})
       if (r.has(k))
         r.fail(k, "not allowed with rho_c_J_m3K (a constant-capacity material has no mixture)");
+    // a porosity only for the pore-water storage n Sr / Kl (no phase change here)
+    m.porosity = r.number("porosity", "the porosity (-)", 0.0);
+    if (!(m.porosity >= 0.0 && m.porosity < 1.0)) r.fail("porosity", "expected 0 <= n < 1 (-)");
     m.rho_c = req_positive(r, "rho_c_J_m3K", "the volumetric heat capacity (J/m^3/K)");
     if (!r.has("lambda_W_mK")) r.fail("lambda_W_mK", "missing: expected a conductivity (W/m/K)");
     if (r.json().at("lambda_W_mK").is_object()) {
@@ -160,8 +164,8 @@ bool sorted_increasing(const std::vector<double>& v) {
 Scene scene_from_json(const json& j, const std::string& file, const SceneOverrides& ov) {
   const JsonReader r(j, file);
   r.only({"name", "description", "dimension", "dx_m", "h_over_dx", "physics", "materials", "bodies",
-          "boundaries", "thermal", "hydraulic", "mechanical", "initial", "time", "outputs",
-          "reference"});
+          "boundaries", "thermal", "hydraulic", "mechanical", "coupling", "initial", "time",
+          "outputs", "reference"});
   Scene s;
   s.file = file;
   s.dir = std::filesystem::path(file).parent_path().string();
@@ -190,15 +194,14 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       else
         r.fail("physics", "expected \"thermal\", \"hydraulic\" or \"mechanical\", got " + e.dump());
     }
-    // Joined so far: thermal, thermal + hydraulic (rigid), mechanical alone.
+    // Joined: thermal, thermal + hydraulic (rigid), mechanical alone, and mechanical with
+    // thermal and/or hydraulic (coupled). Hydraulic without thermal keeps T at its initial field.
     if (!thermal && !mechanical)
-      r.fail("physics", "expected [\"thermal\"], [\"thermal\", \"hydraulic\"] or [\"mechanical\"]");
-    if (hydraulic && !thermal)
-      r.fail("physics", "\"hydraulic\" needs \"thermal\" (rigid thermal-hydraulic scenes)");
-    if (mechanical && (thermal || hydraulic))
       r.fail("physics",
-             "\"mechanical\" with \"thermal\" or \"hydraulic\" is not joined yet: give "
-             "[\"mechanical\"] alone");
+             "expected [\"thermal\"], [\"thermal\", \"hydraulic\"], [\"mechanical\"] or "
+             "\"mechanical\" with \"thermal\" and/or \"hydraulic\"");
+    if (hydraulic && !thermal && !mechanical)
+      r.fail("physics", "\"hydraulic\" needs \"thermal\" (rigid) or \"mechanical\" (coupled)");
     s.thermal = thermal;
   }
 
@@ -254,7 +257,7 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
 
   // materials
   std::map<std::string, int> mat_index;
-  if (!s.thermal) {  // mechanical only: materials come from mechanical.materials
+  if (!s.thermal && !hydraulic) {  // mechanical only: materials come from mechanical.materials
     if (r.has("materials"))
       r.fail("materials", "not used without \"thermal\": give mechanical.materials");
     if (r.has("boundaries"))
@@ -384,9 +387,9 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   }
 
   // initial fields (mechanical ones are in mechanical.initial)
-  if (!s.thermal && r.has("initial"))
+  if (!s.thermal && !hydraulic && r.has("initial"))
     r.fail("initial", "not used without \"thermal\": give mechanical.initial");
-  if (s.thermal) {
+  if (s.thermal || hydraulic) {
     const JsonReader in = req_object(r, "initial", "the initial object");
     in.only({"T_C", "regions"});
     s.T0_C = req_number(in, "T_C", "the initial temperature (degC)");
@@ -515,6 +518,11 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   if (mechanical != r.has("mechanical"))
     r.fail("mechanical", "expected with \"mechanical\" in physics, and only then");
   if (mechanical) s.mechanical = read_mechanical_scene(r, s, mat_index);
+  const bool coupled = mechanical && (s.thermal || hydraulic);
+  if (coupled)
+    s.coupling = read_coupling(r);
+  else if (r.has("coupling"))
+    r.fail("coupling", "only for \"mechanical\" with \"thermal\" and/or \"hydraulic\"");
   if (!ov.vtu) s.vtu_interval_s = -1.0;
   return s;
 }

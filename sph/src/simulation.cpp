@@ -14,6 +14,8 @@
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/hydraulic_reference.hpp"
+#include "casmf/sph/mechanics.hpp"
+#include "consolidation_compare.hpp"
 #include "integrators.hpp"
 #include "outputs.hpp"
 
@@ -53,8 +55,11 @@ std::unique_ptr<Model> build_model(const Scene& s) {
       std::make_unique<HeatKernel<2>>(P, m->nbr, m->geom, m->scene.materials, ho, m->built.sources);
   m->heat->properties();
   if (s.hydraulic) build_hydraulic(*m);
+  if (s.coupling) build_coupled(*m);
   return m;
 }
+
+Model::~Model() = default;
 
 StepLimits step_limits(const Model& m) {
   StepLimits L;
@@ -239,13 +244,15 @@ RunResult run(Model& m, const RunOptions& o) {
   };
   std::vector<Kept> kept;
   HydraulicComparison hcmp;
+  ConsolidationComparison ccmp(m);
   const auto t0 = Clock::now();
   auto last_progress = t0;
   auto on_event = [&](std::size_t k, double t) {
     const int f = ev.flags[k];
     if (f & 1) {
       out.profiles(t);
-      if (m.hydro) hcmp.record(m, t);
+      if (m.hydro && !m.mech) hcmp.record(m, t);
+      if (ccmp.active()) ccmp.record(m, t);
       // profile temperatures are kept; errors are computed after the timed loop
       const auto vals = out.field_values();
       for (std::size_t p = 0; p < s.profiles.size() && s.reference; ++p) {
@@ -274,7 +281,9 @@ RunResult run(Model& m, const RunOptions& o) {
                  s.name.c_str(), t, s.end_s, steps, double(steps) * m.P().n_real / el, eta);
   };
 
-  if (s.hydraulic) {
+  if (m.mech) {
+    run_coupled(m, ev.times, on_event, progress, res);
+  } else if (s.hydraulic) {
     run_rigid_thm(m, ev.times, on_event, progress, res);
   } else if (s.integrator == "cvode") {
     run_cvode(m, ev.times, on_event, progress, res);
@@ -380,11 +389,15 @@ RunResult run(Model& m, const RunOptions& o) {
         {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
         {"reference_errors", hcmp.finish(m)}};
   }
+  if (m.mech) j["coupled"] = res.coupled;
+  if (ccmp.active()) j["consolidation_reference"] = ccmp.finish();
   j["provenance"] = prov.finish();
   res.summary = j;
   if (!o.out_dir.empty()) {
     const std::filesystem::path dir(o.out_dir);
     if (s.reference) write_file_atomic((dir / "reference.csv").string(), refcsv.str());
+    if (ccmp.active())
+      write_file_atomic((dir / "consolidation_reference.csv").string(), ccmp.csv());
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
     if (o.figures && !s.profiles.empty()) {
       const std::string py = "/usr/bin/python3";

@@ -62,7 +62,11 @@ struct HydraulicSpec {
   double water_table_y = 0.0;  // m
   double pl0 = 0.0;            // Pa (uniform, or above the table)
   std::optional<HydraulicReferenceSpec> reference;
+  // false: pl is the excess over hydrostatic and the head has no elevation term (verification
+  // problems that leave out the water's weight); the flow law keeps gamma_w
+  bool elevation_head = true;
   double gamma_w() const { return rho_l * g; }
+  double head_gamma() const { return elevation_head ? gamma_w() : 0.0; }
 };
 
 // Reads r["hydraulic"] into s.hydraulic (materials and boundaries must have been read).

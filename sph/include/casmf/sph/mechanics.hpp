@@ -5,11 +5,11 @@
 // elasticity for verification problems); dummy walls (no-slip, free-slip) and boundary particles
 // driven by a prescribed velocity field; leap-frog with the solid CFL step (eq. 63).
 //
-// Pore water is not joined yet: the momentum uses the total stress sigma = sigma* - Sr pl I with
-// pl = 0, i.e. sigma*. The hydraulic kernel reads `div_v` (the strain-rate divergence of the
-// solid, 1/s, per particle, last step) or `ev_acc` (tr deps accumulated over the mechanical
-// sub-steps, to divide by the macro step and reset), and writes `pl` (Pa, per particle, zero
-// until joined); `Sr` holds libcasmf's saturation of the last call.
+// The momentum uses the total stress sigma = sigma* - Sr pl I. In a mechanical-only scene pl = 0;
+// in a coupled scene (thm.hpp) the time loop writes `pl` (Pa) and the temperatures `T_n`,
+// `T_np1` (K) of each mechanical step, and reads `ev_acc` (tr deps accumulated over the
+// mechanical sub-steps, divided by the macro step for the pore-water source, then reset). `Sr`
+// holds libcasmf's saturation of the last call (elastic: 1).
 #pragma once
 #include <array>
 #include <cmath>
@@ -37,6 +37,7 @@ struct MechMaterialSpec {
   std::string file;  // casm-f material file
   std::shared_ptr<const CasmfModel> model;
   double E = 0.0, nu = 0.0;  // elastic
+  double alpha_T = 0.0;      // elastic: volumetric thermal expansion, 1/K
   double rho = 2000.0;       // kg/m^3
   // casm-f initial-state defaults from the material file
   double p0 = NAN, s0 = NAN, e0 = NAN, OCR = NAN;
@@ -86,6 +87,12 @@ struct MechanicalSpec {
   double skin_over_dx = 0.3;  // neighbour-list skin; < 0: rebuild every step
   std::vector<WallSpec> walls;
   std::vector<DrivenSpec> driven;
+  // A surcharge q (Pa, compression positive) on the top (y_max) of body surcharge_body: three
+  // layers of load particles above it that move with the surface particle under them and carry
+  // its stress with the vertical total stress replaced by -q and no shear, so the surface sees
+  // a complete kernel support with the prescribed traction.
+  double surcharge = 0.0;
+  int surcharge_body = 0;
 };
 
 // The two hooks of scene.cpp. A mechanical-only scene takes its material names (and placeholder
@@ -96,7 +103,11 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
 
 // ---- fields and kernels ----
 
-enum class MechMode : std::uint8_t { free = 0, driven = 1, no_slip = 2, free_slip = 3 };
+enum class MechMode : std::uint8_t { free = 0, driven = 1, no_slip = 2, free_slip = 3, load = 4 };
+// Particles with a constitutive update (the others copy the stress of a partner).
+inline bool integrated(MechMode m) {
+  return m == MechMode::free || m == MechMode::driven;
+}
 
 struct MechFields {
   std::vector<MechMode> mode;
@@ -111,6 +122,10 @@ struct MechFields {
   std::vector<double> pl;      // pore pressure (Pa), 0 until the join
   std::vector<double> Sr;      // liquid saturation of the last constitutive call (elastic: 1)
   std::vector<std::uint8_t> status;  // casmf::Status of the last call
+  std::vector<std::uint8_t> loaded;  // 1: the surcharge's vertical stress (load, corner walls)
+  // Temperatures at both ends of the next step (K), every particle; empty: the suction is the
+  // prescribed one of mechanical.initial and there is no thermal strain.
+  std::vector<double> T_n, T_np1;
 };
 
 struct MechTimers {
@@ -135,6 +150,9 @@ class Mechanics {
   void rebuild();              // neighbour list now
   // Runs the gravity-loading stage; returns the steps taken (throws if it does not settle).
   long gravity_loading();
+  // Walls take the stress, pl, Sr and density of their partners (call after writing pl or the
+  // stresses from outside).
+  void copy_partner_stress();
 
  private:
   void velocity_gradient_and_stress(double dt);

@@ -17,6 +17,7 @@ namespace casmf::sph {
 enum class Side { x_min = 0, x_max = 1, y_min = 2, y_max = 3 };
 
 struct MechanicalSpec;  // mechanics.hpp
+struct CouplingSpec;    // coupling.hpp
 
 struct Layer {
   double y_min = 0, y_max = 0;
@@ -80,8 +81,10 @@ struct Scene {
   std::vector<BodySpec> bodies;
   std::vector<BoundarySpec> boundaries;
   // physics
-  bool thermal = true;
+  bool thermal = true;  // heat is solved (false: T stays at its initial field)
   std::shared_ptr<const MechanicalSpec> mechanical;  // set when "mechanical" is in physics
+  // set when "mechanical" is joined with "thermal" or "hydraulic" (coupling.hpp)
+  std::shared_ptr<const CouplingSpec> coupling;
   bool corrected = true;               // corrected gradient (false: symmetric pair form)
   bool first_order_correction = true;  // the gradient term of eq. 53
   double max_condition = 50.0;

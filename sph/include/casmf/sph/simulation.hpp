@@ -17,7 +17,13 @@
 
 namespace casmf::sph {
 
+class Mechanics;
+
 struct Model {
+  Model() = default;
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
   Scene scene;
   double h = 0.0;
   CubicSpline<2> kernel{1.0};
@@ -26,6 +32,10 @@ struct Model {
   PairGeometry<2> geom;
   std::unique_ptr<HeatKernel<2>> heat;
   std::unique_ptr<HydraulicKernel> hydro;  // with the hydraulic physics
+  // Coupled scenes: the mechanics on its own particle set (the real particles, in the same order,
+  // plus walls and load particles), synchronised with this one by the coupled time loop.
+  std::unique_ptr<Model> solid;
+  std::unique_ptr<Mechanics> mech;
   std::size_t n_free_surface = 0;
   Particles<2>& P() { return built.P; }
   const Particles<2>& P() const { return built.P; }
@@ -34,6 +44,8 @@ struct Model {
 std::unique_ptr<Model> build_model(const Scene& s);
 // The hydraulic kernel of a scene with the hydraulic physics (called by build_model).
 void build_hydraulic(Model& m);
+// The solid model and the mechanics of a coupled scene (called by build_model).
+void build_coupled(Model& m);
 
 struct StepLimits {
   double heat = INFINITY, advection = INFINITY, max_dT_K = INFINITY;
@@ -64,6 +76,7 @@ struct RunResult {
   std::vector<ProfileError> errors;
   double max_e_inf = 0.0, max_e_2 = 0.0;
   double energy_initial = 0.0, energy_final = 0.0, energy_boundary = 0.0;  // J per m depth
+  nlohmann::json coupled;  // coupled scenes: step counts, time scaling, time split
   nlohmann::json summary;
 };
 

@@ -1,0 +1,45 @@
+// The "coupling" object of a coupled scene (docs/sph-scenes.md, "Coupled scenes").
+#include "casmf/io/json_reader.hpp"
+#include "casmf/sph/coupling.hpp"
+
+namespace casmf::sph {
+
+std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
+  auto c = std::make_shared<CouplingSpec>();
+  if (!scene.has("coupling")) return c;
+  const JsonReader r = scene.object("coupling");
+  r.only({"dt_h_max_s", "mechanical_steps", "dt_m_s", "time_scaling_max",
+          "geometry_refresh_over_dx", "reference"});
+  c->dt_h_max = r.number("dt_h_max_s", "the largest macro (heat and water) step (s)", INFINITY);
+  if (!(c->dt_h_max > 0.0)) r.fail("dt_h_max_s", "expected a step > 0 (s)");
+  c->mech_steps = r.integer("mechanical_steps", "the mechanical steps per macro step N_m", 1);
+  if (c->mech_steps < 1) r.fail("mechanical_steps", "expected N_m >= 1");
+  c->dt_m = r.number("dt_m_s", "the mechanical step (s; default the solid CFL step)", 0.0);
+  if (!(c->dt_m >= 0.0)) r.fail("dt_m_s", "expected a step >= 0 (s)");
+  c->scale_max =
+      r.number("time_scaling_max", "the largest time scaling dt_h / (N_m dt_m) (-)", 1.0);
+  if (!(c->scale_max >= 1.0)) r.fail("time_scaling_max", "expected >= 1 (1: real time)");
+  c->geometry_refresh_over_dx = r.number(
+      "geometry_refresh_over_dx", "the motion that triggers a neighbour rebuild, over dx (-)", 0.1);
+  if (!(c->geometry_refresh_over_dx > 0.0)) r.fail("geometry_refresh_over_dx", "expected > 0 (-)");
+  if (r.has("reference")) {
+    const JsonReader f = r.object("reference");
+    f.only({"type", "profile", "scale_pl_Pa", "scale_u_m", "scale_T_K"});
+    ConsolidationReferenceSpec s;
+    s.type = f.string("type", "\"terzaghi\" or \"thermoelastic_consolidation\"");
+    if (s.type != "terzaghi" && s.type != "thermoelastic_consolidation")
+      f.fail("type",
+             "expected \"terzaghi\" or \"thermoelastic_consolidation\", got \"" + s.type + "\"");
+    if (!f.has("profile")) f.fail("profile", "missing: expected the name of a profile");
+    s.profile = f.string("profile", "the name of a profile");
+    s.scale_pl_Pa = f.number("scale_pl_Pa", "the pore-pressure error scale (Pa)", 0.0);
+    s.scale_u_m = f.number("scale_u_m", "the displacement error scale (m)", 0.0);
+    s.scale_T_K = f.number("scale_T_K", "the temperature error scale (K)", 0.0);
+    for (const char* k : {"scale_pl_Pa", "scale_u_m", "scale_T_K"})
+      if (f.has(k) && !(f.number(k, "a scale") > 0.0)) f.fail(k, "expected a scale > 0");
+    c->reference = s;
+  }
+  return c;
+}
+
+}  // namespace casmf::sph
