@@ -456,7 +456,11 @@ void Mechanics::momentum() {
         txx -= Pi;
         tyy -= Pi;
       }
-      if (spec_.eps_stress > 0.0) {
+      // the pow is the costliest term of the pair loop: only where either particle has an
+      // artificial stress (a tensile principal stress); the sum is unchanged otherwise
+      const bool has_R = R[i][0] != 0.0 || R[i][1] != 0.0 || R[i][2] != 0.0 || R[j][0] != 0.0 ||
+                         R[j][1] != 0.0 || R[j][2] != 0.0;
+      if (spec_.eps_stress > 0.0 && has_R) {
         const double fn = std::pow(K.W(d) / W_dx_, n_exp);
         txx += fn * (R[i][0] + R[j][0]);
         tyy += fn * (R[i][1] + R[j][1]);

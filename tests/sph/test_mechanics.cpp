@@ -327,8 +327,8 @@ TEST(Mechanics, BadKeysAreRejected) {
   j.erase("mechanical");
   expect_error(j, "mechanical");
   j = column(0.1);
-  j["physics"] = {"thermal", "mechanical"};
-  expect_error(j, "not joined");
+  j["physics"] = {"thermal", "mechanical"};  // coupled: the heat materials are top-level
+  expect_error(j, "materials: missing");
   j = column(0.1);
   j["mechanical"]["materials"]["e"].erase("E_Pa");
   expect_error(j, "E_Pa");

@@ -125,7 +125,7 @@ TEST(BadScenes, RejectedWithFileKeyAndExpectation) {
   m = rejected([](auto& j) { j["physics"] = {"thermal", "hydraulic"}; });
   EXPECT_TRUE(has(m, "hydraulic") && has(m, "needs a hydraulic object")) << m;
   m = rejected([](auto& j) { j["physics"] = {"thermal", "mechanical"}; });
-  EXPECT_TRUE(has(m, "physics") && has(m, "not joined")) << m;
+  EXPECT_TRUE(has(m, "mechanical") && has(m, "expected with")) << m;
   m = rejected([](auto& j) { j["materials"]["slab"]["rho_c_J_m3K"] = "big"; });
   EXPECT_TRUE(has(m, "materials.slab.rho_c_J_m3K") && has(m, "J/m^3/K")) << m;
   m = rejected([](auto& j) { j["time"]["output_times_s"] = {5.0, 1.0}; });

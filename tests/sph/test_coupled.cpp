@@ -1,0 +1,141 @@
+// Coupled thermo-hydro-mechanical scenes at the coarse resolution of the dx study (0.1 m of 0.2,
+// 0.1, 0.05) against their closed forms (docs/consolidation-references.md), within 2 % of q
+// (pl), of the final or largest settlement (uy) and of the temperature step (T): Terzaghi with
+// explicit pore pressure and an artificial water bulk modulus, Terzaghi with TPI and
+// incompressible water, the thermo-elastic consolidation of the paper's 5.4; thread
+// independence of the coupled step; bad coupling keys.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <fstream>
+
+#include "casmf/io/input_error.hpp"
+#include "casmf/sph/coupling.hpp"
+#include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/simulation.hpp"
+
+using namespace casmf;
+using namespace casmf::sph;
+using json = nlohmann::json;
+
+namespace {
+
+std::string data(const std::string& rel) {
+  return std::string(CASMF_DATA_DIR) + "/" + rel;
+}
+
+json read(const std::string& rel) {
+  std::ifstream f(data(rel));
+  return json::parse(f, nullptr, true, true);
+}
+
+// The column scene at spacing dx, six particles wide, its centre-line profile on the particle
+// rows, and the output times at the given Tv (t = Tv L^2 / c_v).
+json column_at(json j, double dx, const std::vector<double>& Tv, double c_v) {
+  const double L = 7.0, w = 6 * dx;
+  j["dx_m"] = dx;
+  j["bodies"][0]["rectangle_m"] = {0.0, 0.0, w, L};
+  j["outputs"]["profiles"] = {{{"name", "centre"},
+                               {"from_m", {0.5 * w + 0.5 * dx, 0.5 * dx}},
+                               {"to_m", {0.5 * w + 0.5 * dx, L - 0.5 * dx}},
+                               {"points", int(std::lround(L / dx))}}};
+  j["outputs"].erase("probes");
+  std::vector<double> times;
+  for (double tv : Tv) times.push_back(tv * L * L / c_v);
+  j["time"] = {{"end_s", times.back()}, {"output_times_s", times}, {"vtu_interval_s", 0.0}};
+  return j;
+}
+
+json run_scene(const json& j, const std::string& name) {
+  auto m = build_model(scene_from_json(j, data("scenes/" + name), {}));
+  RunOptions o;
+  o.progress = false;
+  return run(*m, o).summary;
+}
+
+const double kM = 6e6 * 0.6 / (1.4 * 0.2);  // constrained modulus of the columns, Pa
+const double kCvIncompressible = 4e-3 * kM / 9810.0;
+
+}  // namespace
+
+TEST(CoupledTerzaghi, ExplicitWithArtificialKlWithin2Percent) {
+  const double cv = kCvIncompressible / 2.0;  // n/Kl = 1/M: the storage doubles
+  const json s = run_scene(column_at(read("scenes/terzaghi_explicit.json"), 0.1, {0.1, 0.5}, cv),
+                           "terzaghi_explicit.json");
+  const json& r = s.at("consolidation_reference");
+  EXPECT_NEAR(r.at("c_v_m2_s").get<double>(), cv, 1e-6 * cv);
+  EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
+  EXPECT_LT(r.at("max_e_uy").get<double>(), 0.02);
+  // the explicit water step binds: the macro step stays at or below the solid step
+  EXPECT_LE(s.at("coupled").at("time_scaling").at("max").get<double>(), 1.0 + 1e-12);
+}
+
+TEST(CoupledTerzaghi, TpiIncompressibleWithin2Percent) {
+  const json s = run_scene(
+      column_at(read("scenes/terzaghi.json"), 0.1, {0.1, 0.5}, kCvIncompressible), "terzaghi.json");
+  const json& r = s.at("consolidation_reference");
+  EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
+  EXPECT_LT(r.at("max_e_uy").get<double>(), 0.02);
+}
+
+TEST(CoupledThermoelastic, PressureDisplacementAndTemperatureWithin2Percent) {
+  const json s = run_scene(column_at(read("scenes/thermoelastic_consolidation.json"), 0.1,
+                                     {0.1, 0.5}, kCvIncompressible),
+                           "thermoelastic_consolidation.json");
+  const json& r = s.at("consolidation_reference");
+  EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
+  EXPECT_LT(r.at("max_e_uy").get<double>(), 0.02);
+  EXPECT_LT(r.at("max_e_T").get<double>(), 0.02);
+}
+
+TEST(CoupledThreads, OneAndTwoThreadsGiveIdenticalFields) {
+  json j = column_at(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02}, 5.243);
+  const std::int64_t saved = parallel_threshold;
+  parallel_threshold = 0;
+  std::vector<double> pl[2], uy[2], T[2];
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    auto m = build_model(scene_from_json(j, data("scenes/thermoelastic_consolidation.json"), {}));
+    RunOptions o;
+    o.progress = false;
+    run(*m, o);
+    pl[k] = m->hydro->pl;
+    uy[k] = m->mech->fields().u[1];
+    T[k] = m->P().T;
+  }
+  parallel_threshold = saved;
+  omp_set_num_threads(2);
+  EXPECT_EQ(pl[0], pl[1]);
+  EXPECT_EQ(uy[0], uy[1]);
+  EXPECT_EQ(T[0], T[1]);
+  double umax = 0.0;
+  for (double u : uy[0]) umax = std::max(umax, std::abs(u));
+  EXPECT_GT(umax, 0.0);  // something moved
+}
+
+TEST(CoupledScene, BadKeysAreNamed) {
+  json j = read("scenes/terzaghi.json");
+  j["coupling"]["mechanical_steps"] = 0;
+  try {
+    scene_from_json(j, "t.json", {});
+    FAIL() << "accepted mechanical_steps = 0";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("coupling.mechanical_steps"), std::string::npos);
+  }
+  j = read("scenes/terzaghi.json");
+  j["mechanical"]["surcharge"].erase("pressure_Pa");
+  try {
+    scene_from_json(j, "t.json", {});
+    FAIL() << "accepted a surcharge without pressure";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("surcharge.pressure_Pa"), std::string::npos);
+  }
+  j = read("scenes/freezing_column.json");
+  j["coupling"] = json::object();
+  try {
+    scene_from_json(j, "t.json", {});
+    FAIL() << "accepted coupling without mechanics";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("coupling"), std::string::npos);
+  }
+}
