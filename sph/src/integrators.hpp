@@ -26,7 +26,9 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
 // Rigid thermal-hydraulic scenes: explicit heat, then pore water (explicit or TPI) per step.
 void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on_event,
                    const ProgressFn& progress, RunResult& res);
-// Coupled scenes: the double-scale loop (coupling.hpp).
+// Coupled scenes: the state before t = 0 (gravity loading; returns its mechanical steps), and
+// the double-scale loop (coupling.hpp).
+long prepare_coupled_initial_state(Model& m);
 void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_event,
                  const ProgressFn& progress, RunResult& res);
 void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,

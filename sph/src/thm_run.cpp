@@ -119,6 +119,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
     mech.copy_partner_stress();
   }
+  const long loading_steps = prepare_coupled_initial_state(m);
   if (thermal) {
     // particles beyond the real ones (walls, load and driven particles) keep T0
     F.T_n.assign(Nm, kZeroCelsius + s.T0_C);
@@ -226,6 +227,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   if (W) W->wall_s += t_water;
   const MechTimers& mt = mech.timers();
   res.coupled = {{"macro_steps", res.steps},
+                 {"gravity_loading_steps", loading_steps},
                  {"mechanical_steps", mech_steps},
                  {"time_scaling", {{"min", S_min}, {"max", S_max}}},
                  {"dt_m_cfl_s", mech.stable_dt()},
