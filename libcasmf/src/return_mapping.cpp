@@ -37,33 +37,92 @@ struct Ctx {
   double pref;             // stress scale of the residual
   // Functions of the end-of-step suction only, evaluated once per step with their derivatives.
   double Sr, dSr, lam, dlam;
+  // Constants of the step: ln rc and ln(p0*_n / Pr) (pc is evaluated from the latter, so that
+  // p0*_{n+1} itself is needed only once, at the converged point).
+  double ln_rc, ln_p0n;
   bool lc = false, si = false;  // active mechanisms
   bool corner = false;          // Rowe corner at q = 0: the stress returns to the p axis
 };
 
+// The residual and its intermediate quantities, all carrying d/dX or d/dz. p0*_{n+1} and, when
+// the SI mechanism is inactive, s0_{n+1} are not part of the residual: see p0_value, s0_value.
 template <class S>
 struct Eval {
   S r[4];
-  S p, q, G, qtr, p0, s0, R, dev_mp, deq_mp, dev_sp, pc;
+  S p, q, G, qtr, s0, R, dev_mp, deq_mp, dev_sp, pc;
 };
 
-template <class S>
-Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
+// expm1 with its derivative, exp = 1 + expm1, from the same call.
+inline double expm1_d(double x) {
+  return std::expm1(x);
+}
+template <int N>
+inline Dual<N> expm1_d(const Dual<N>& x) {
+  const double e = std::expm1(x.v);
+  return Dual<N>::chain(e, 1.0 + e, x);
+}
+
+// elastic_step (model/elasticity.hpp) with the saturation of its own type (a constant in the
+// Newton evaluations, so its derivative arithmetic is skipped) and one transcendental call on the
+// usual branch: p = p_n + (p_n + c) expm1(a eps), K_sec = (p_n + c) a expm1(a eps) / (a eps).
+template <class S, class SR>
+ElasticStep<S> elastic_step_mixed(double pn, const S& eps, const SR& Sr, double v,
+                                  const CasmfParams& P) {
+  using std::exp;
+  using std::log;
+  const double a = v / P.kappa;
+  const double pm = P.p_min;
+  const SR ki = (1.0 - Sr) * P.Ki;
+  const SR c = ki / a;
+  const SR Kmin = a * pm + ki;
+  auto secant = [&](const S& p) -> S {
+    return std::abs(value(eps)) > 1e-13 ? S((p - pn) / eps) : S(Kmin);
+  };
+  if (pn >= pm) {
+    const S x = a * eps;
+    const S em1 = expm1_d(x);
+    const SR pnc = pn + c;
+    const S p = pnc * em1 + pn;
+    if (value(p) >= pm) {
+      const S ratio = std::abs(value(x)) < 1e-4
+                          ? S(1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))))
+                          : S(em1 / x);
+      return {p, pnc * a * ratio};
+    }
+    const SR eps1 = log((pm + c) / (pn + c)) / a;  // strain at which p reaches p_min
+    const S p2 = pm + Kmin * (eps - eps1);
+    return {p2, secant(p2)};
+  }
+  const S p = pn + Kmin * eps;
+  if (value(p) <= pm) return {p, S(Kmin)};
+  const SR eps1 = (pm - pn) / Kmin;
+  const S p2 = (pm + c) * exp(a * (eps - eps1)) - c;
+  return {p2, secant(p2)};
+}
+
+// The residual. X and z each either carry derivatives (Dual<4>) or are constants (double): the
+// Newton iterations differentiate with respect to X, the tangent with respect to z.
+template <class SX, class SZ>
+Eval<D4> evaluate(const Ctx& c, const SX* X, const SZ* z) {
+  using S = D4;
+  using std::exp;
   const CasmfParams& P = *c.P;
-  const S& dev = z[0];
-  const S& b = z[1];
-  const S& cc = z[2];
-  const S& si = z[3];
-  const S Sr = chain(c.Sr, c.dSr, si);
-  const S lam = chain(c.lam, c.dlam, si);
-  const S ps = P.kt * si;
+  const SZ& dev = z[0];
+  const SZ& b = z[1];
+  const SZ& cc = z[2];
+  const SZ& si = z[3];
+  const SZ Sr = chain(c.Sr, c.dSr, si);
+  const SZ lam = chain(c.lam, c.dlam, si);
+  const SZ ps = P.kt * si;
 
   Eval<S> e;
-  e.p = X[0] * c.pref;
-  e.q = X[1] * c.pref;
-  const S& dl = X[2];
-  const S& dls = X[3];
-  const S Pt = e.p + ps;
+  const SX p = X[0] * c.pref;
+  const SX q = X[1] * c.pref;
+  e.p = p;
+  e.q = q;
+  const SX& dl = X[2];
+  const SX& dls = X[3];
+  const S Pt = p + ps;
   S m_v(0.0), m_q(0.0);
   if (c.lc) {
     const FlowDirection<S> f = lc_flow(e.q, Pt, P);
@@ -73,7 +132,7 @@ Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
   e.dev_mp = dl * m_v;
   e.dev_sp = -dls;
   const S eps_e = dev - e.dev_mp - e.dev_sp;
-  const ElasticStep<S> el = elastic_step(c.pn, eps_e, Sr, c.v, P);
+  const ElasticStep<S> el = elastic_step_mixed(c.pn, eps_e, Sr, c.v, P);
   e.G = P.shear_factor() * el.K_sec;
   using std::sqrt;
   S q2 = 1.5 * (c.ss + 4.0 * e.G * b + 4.0 * e.G * e.G * cc);
@@ -84,14 +143,37 @@ Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
   e.deq_mp = S(0.0);
   if (c.lc && value(e.qtr) > 0.0) e.deq_mp = c.corner ? e.qtr / (3.0 * e.G) : dl * m_q;
   e.r[0] = (e.p - el.p) / c.pref;
-  e.r[1] = c.corner ? X[1] : (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
-  e.p0 = harden_p0(c.p0n, e.dev_sp, e.dev_mp, Sr, c.v, P);
-  e.s0 = harden_s0(c.s0n, e.dev_sp, e.dev_mp, Sr, lam, c.v, P);
+  e.r[1] = c.corner ? S(X[1]) : (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
+  // pc(p0*_{n+1}) with ln(p0*_{n+1}/Pr) = ln(p0*_n/Pr) + v/(lambda0 - kappa) (Sr de_v^sp + de_v^mp)
+  // (model/hardening.hpp, model/yield.hpp)
+  const S h = c.v / (P.lambda0 - P.kappa) * (Sr * e.dev_sp + e.dev_mp);
+  e.pc = P.Pr * exp((P.lambda0 - P.kappa) / (lam - P.kappa) * (c.ln_p0n + h));
   e.R = P.subloading ? evolve_R(c.Rn, e.dev_mp, e.deq_mp, P) : S(1.0);
-  e.pc = preconsolidation_pc(e.p0, lam, P);
-  e.r[2] = c.lc ? yield_function(e.p, e.q, e.pc, ps, e.R, P) : dl;
-  e.r[3] = c.si ? (e.s0 - si) / (si + kAtmosphere) : dls;
+  if (c.lc) {
+    // yield_function of model/yield.hpp
+    using std::log;
+    const S size = P.subloading_form == SubloadingForm::apex ? e.R * (e.pc + ps) : e.R * e.pc + ps;
+    e.r[2] = eta_bar_pow(e.q, Pt, P) + log(Pt / size) / c.ln_rc;
+  } else {
+    e.r[2] = dl;
+  }
+  if (c.si) {
+    e.s0 = (c.s0n + kAtmosphere) * exp(-c.v / (lam - P.kappa_s) * (e.dev_sp + Sr * e.dev_mp)) -
+           kAtmosphere;
+    e.r[3] = (e.s0 - si) / (si + kAtmosphere);
+  } else {
+    e.r[3] = dls;
+  }
   return e;
+}
+
+// p0*_{n+1} and s0_{n+1} at a solution (model/hardening.hpp).
+double p0_value(const Ctx& c, const Eval<D4>& e) {
+  return harden_p0(c.p0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.v, *c.P);
+}
+double s0_value(const Ctx& c, const Eval<D4>& e) {
+  if (c.si) return e.s0.v;
+  return harden_s0(c.s0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.lam, c.v, *c.P);
 }
 
 double residual_norm(const Eval<D4>& e) {
@@ -111,12 +193,9 @@ double merit(const Eval<D4>& e) {
 }
 
 Eval<D4> eval_seeded_X(const Ctx& c, const double* X) {
-  D4 Xd[4], zd[4];
-  for (int k = 0; k < 4; ++k) {
-    Xd[k] = D4::variable(X[k], k);
-    zd[k] = D4(c.z[k]);
-  }
-  return evaluate<D4>(c, Xd, zd);
+  D4 Xd[4];
+  for (int k = 0; k < 4; ++k) Xd[k] = D4::variable(X[k], k);
+  return evaluate(c, Xd, c.z);
 }
 
 // LU with partial pivoting of a 4x4 matrix in place (Eigen's generic path is slow at this
@@ -215,12 +294,9 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
 // Consistent tangent and suction sensitivity from the converged point.
 void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, const Vec6& de,
              Mat6& C, Vec6& dsig_dsi) {
-  D4 Xc[4], zs[4];
-  for (int k = 0; k < 4; ++k) {
-    Xc[k] = D4(X[k]);
-    zs[k] = D4::variable(c.z[k], k);
-  }
-  const Eval<D4> Ez = evaluate<D4>(c, Xc, zs);
+  D4 zs[4];
+  for (int k = 0; k < 4; ++k) zs[k] = D4::variable(c.z[k], k);
+  const Eval<D4> Ez = evaluate(c, X, zs);
   const Mat4 J = jacobian(Ex);
   Mat4 Rz;
   for (int i = 0; i < 4; ++i)
@@ -445,6 +521,8 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.dSr = sv1.dSr;
   c.lam = lam;
   c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * ebeta;
+  c.ln_rc = P.ln_rc();
+  c.ln_p0n = std::log(n.p0 / P.Pr);
 
   // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
   c.si = si1 > n.s0;
@@ -469,8 +547,9 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     const double p = E.p.v, q = E.q.v, G = E.G.v, qtr = E.qtr.v;
     const Vec6 str = sn + 2.0 * G * de;
     s.sig = -p * I + (qtr > 0.0 ? (q / qtr) * str : str);
-    s.p0 = E.p0.v;
-    s.s0 = c.si ? si1 : std::max(E.s0.v, 0.0);  // compaction cannot push the threshold below 0
+    s.p0 = p0_value(c, E);
+    s.s0 =
+        c.si ? si1 : std::max(s0_value(c, E), 0.0);  // compaction cannot push the threshold below 0
     s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
     s.ev_p += E.dev_mp.v + E.dev_sp.v;
     s.eq_p += E.deq_mp.v;
@@ -574,7 +653,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
       X[3] = 0.0;
       continue;
     }
-    if (!c.si && si1 > 0.0 && E.s0.v < si1) {
+    if (!c.si && si1 > 0.0 && s0_value(c, E) < si1) {
       c.si = true;
       continue;
     }
