@@ -64,7 +64,8 @@ struct Rate {
   size_t n = 0;
 };
 
-[[gnu::noinline]] Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds) {
+[[gnu::noinline]] Rate time_set(const CasmfModel& m, const std::vector<Sample>& v, double seconds,
+                                const IntegrateOptions& opt) {
   Rate r;
   if (v.empty()) return r;
   long calls = 0, iters = 0;
@@ -73,8 +74,8 @@ struct Rate {
   double el = 0;
   while (el < seconds || calls == 0) {
     for (const Sample& x : v) {
-      const StepResult res = m.integrate(x.s, x.in);
-      sink += res.tangent(0, 0);
+      const StepResult res = m.integrate(x.s, x.in, opt);
+      sink += res.tangent(0, 0) + res.state.sig[0];
       iters += res.iterations;
     }
     calls += long(v.size());
@@ -101,17 +102,26 @@ int bench_material(const std::vector<std::string>& argv) {
   make_output_dir(out);
   std::ostringstream csv;
   csv << "step_kind,samples,integrations_per_second,microseconds_each,mean_newton_iterations\n";
-  std::printf("casmf bench material (%s), one thread, tangent included, tolerance 1e-10\n",
-              mat.c_str());
-  std::printf("%-16s %8s %16s %12s %12s\n", "step kind", "samples", "integrations/s", "us each",
+  std::printf(
+      "casmf bench material (%s), one thread, tangent included unless no_tangent, "
+      "tolerance 1e-10\n",
+      mat.c_str());
+  std::printf("%-22s %8s %16s %12s %12s\n", "step kind", "samples", "integrations/s", "us each",
               "Newton its");
-  for (auto [name, set] : {std::pair<const char*, const std::vector<Sample>*>{"elastic", &el},
-                           {"lc_plastic", &lc},
-                           {"lc_plastic_10x", &lcb},
-                           {"lc_si_plastic", &lcsi}}) {
+  IntegrateOptions with, without;
+  without.tangent = false;  // as the SPH solver calls it on most steps
+  struct Row {
+    const char* name;
+    const std::vector<Sample>* set;
+    const IntegrateOptions* opt;
+  };
+  for (const Row& row : {Row{"elastic", &el, &with}, Row{"lc_plastic", &lc, &with},
+                         Row{"lc_plastic_10x", &lcb, &with}, Row{"lc_si_plastic", &lcsi, &with},
+                         Row{"lc_plastic_no_tangent", &lc, &without}}) {
+    const char* name = row.name;
     if (!only.empty() && only != name) continue;
-    const Rate r = time_set(m, *set, secs);
-    std::printf("%-16s %8zu %16.0f %12.3f %12.2f\n", name, r.n, r.per_second, r.micro, r.iters);
+    const Rate r = time_set(m, *row.set, secs, *row.opt);
+    std::printf("%-22s %8zu %16.0f %12.3f %12.2f\n", name, r.n, r.per_second, r.micro, r.iters);
     csv << name << "," << r.n << "," << r.per_second << "," << r.micro << "," << r.iters << "\n";
   }
   const std::string path = (std::filesystem::path(out) / "rates.csv").string();

@@ -103,7 +103,7 @@ ElasticStep<S> elastic_step_mixed(double pn, const S& eps, const SR& Sr, double 
 // The residual. X and z each either carry derivatives (Dual<4>) or are constants (double): the
 // Newton iterations differentiate with respect to X, the tangent with respect to z.
 template <class SX, class SZ>
-Eval<D4> evaluate(const Ctx& c, const SX* X, const SZ* z) {
+void evaluate(const Ctx& c, const SX* X, const SZ* z, Eval<D4>& e) {
   using S = D4;
   using std::exp;
   const CasmfParams& P = *c.P;
@@ -115,7 +115,6 @@ Eval<D4> evaluate(const Ctx& c, const SX* X, const SZ* z) {
   const SZ lam = chain(c.lam, c.dlam, si);
   const SZ ps = P.kt * si;
 
-  Eval<S> e;
   const SX p = X[0] * c.pref;
   const SX q = X[1] * c.pref;
   e.p = p;
@@ -164,7 +163,6 @@ Eval<D4> evaluate(const Ctx& c, const SX* X, const SZ* z) {
   } else {
     e.r[3] = dls;
   }
-  return e;
 }
 
 // p0*_{n+1} and s0_{n+1} at a solution (model/hardening.hpp).
@@ -192,39 +190,51 @@ double merit(const Eval<D4>& e) {
   return std::isfinite(m) ? m : INFINITY;
 }
 
-Eval<D4> eval_seeded_X(const Ctx& c, const double* X) {
+void eval_seeded_X(const Ctx& c, const double* X, Eval<D4>& e) {
   D4 Xd[4];
   for (int k = 0; k < 4; ++k) Xd[k] = D4::variable(X[k], k);
-  return evaluate(c, Xd, c.z);
+  evaluate(c, Xd, c.z, e);
 }
 
 // LU with partial pivoting of a 4x4 matrix in place (Eigen's generic path is slow at this
-// size). Returns false if singular.
+// size). Returns false if singular. With n = 3 the last row must be (0, 0, 0, 1), as it is when
+// the SI mechanism is inactive (r3 = dlambda_s): it is then left out of the elimination, which
+// gives the same factors as the full elimination, without its operations on zeros.
 struct Lu4 {
   Mat4 a;
-  int piv[4];
-  bool factor(const Mat4& m) {
+  int piv[4] = {0, 1, 2, 3};
+  int n = 4;
+  bool factor(const Mat4& m, int rows = 4) {
     a = m;
-    for (int k = 0; k < 4; ++k) {
+    n = rows;
+    return n == 3 ? eliminate<3>() : eliminate<4>();
+  }
+  Vec4 solve(const Vec4& b) const { return n == 3 ? substitute<3>(b) : substitute<4>(b); }
+
+ private:
+  template <int N>
+  bool eliminate() {
+    for (int k = 0; k < N; ++k) {
       int p = k;
-      for (int i = k + 1; i < 4; ++i)
+      for (int i = k + 1; i < N; ++i)
         if (std::abs(a(i, k)) > std::abs(a(p, k))) p = i;
       piv[k] = p;
       if (!(std::abs(a(p, k)) > 0.0)) return false;
       if (p != k) a.row(p).swap(a.row(k));
       const double inv = 1.0 / a(k, k);
-      for (int i = k + 1; i < 4; ++i) {
+      for (int i = k + 1; i < N; ++i) {
         a(i, k) *= inv;
         for (int j = k + 1; j < 4; ++j) a(i, j) -= a(i, k) * a(k, j);
       }
     }
     return true;
   }
-  Vec4 solve(Vec4 b) const {
+  template <int N>
+  Vec4 substitute(Vec4 b) const {
     // rows were swapped whole (L included), so P b first, then L y = P b
-    for (int k = 0; k < 4; ++k) std::swap(b[k], b[piv[k]]);
-    for (int k = 0; k < 4; ++k)
-      for (int i = k + 1; i < 4; ++i) b[i] -= a(i, k) * b[k];
+    for (int k = 0; k < N; ++k) std::swap(b[k], b[piv[k]]);
+    for (int k = 0; k < N; ++k)
+      for (int i = k + 1; i < N; ++i) b[i] -= a(i, k) * b[k];
     for (int k = 3; k >= 0; --k) {
       for (int j = k + 1; j < 4; ++j) b[k] -= a(k, j) * b[j];
       b[k] /= a(k, k);
@@ -244,7 +254,16 @@ Mat4 jacobian(const Eval<D4>& e) {
 bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Eval<D4>& E,
             double& min_P, bool& hit_q0) {
   const double ps = c.P->kt * c.z[3];
-  E = eval_seeded_X(c, X);
+  const int rows = c.si ? 4 : 3;
+  // two buffers: the accepted point and the line-search trial, swapped on acceptance
+  Eval<D4> buf;
+  Eval<D4>* cur = &E;
+  Eval<D4>* trial = &buf;
+  auto done = [&](bool ok) {
+    if (cur != &E) E = *cur;
+    return ok;
+  };
+  eval_seeded_X(c, X, E);
   double rn = residual_norm(E);
   double phi = merit(E);
   auto record = [&](double v) {
@@ -252,27 +271,26 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
   };
   record(rn);
   for (int it = 0; it < opt.max_iterations; ++it) {
-    if (rn < opt.tolerance) return true;
-    const Mat4 J = jacobian(E);
+    if (rn < opt.tolerance) return done(true);
+    const Mat4 J = jacobian(*cur);
     Vec4 rhs;
-    for (int i = 0; i < 4; ++i) rhs[i] = -E.r[i].v;
+    for (int i = 0; i < 4; ++i) rhs[i] = -cur->r[i].v;
     Lu4 lu;
-    if (!lu.factor(J)) return false;
+    if (!lu.factor(J, rows)) return done(false);
     const Vec4 dX = lu.solve(rhs);
-    if (!dX.allFinite()) return false;
+    if (!dX.allFinite()) return done(false);
     double alpha = 1.0;
     bool accepted = false;
     double Xn[4];
-    Eval<D4> En;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
       if (c.corner) Xn[1] = 0.0;  // q = 0 exactly in the corner
       min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
       if (Xn[1] < 0.0) hit_q0 = true;
       if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {
-        En = eval_seeded_X(c, Xn);
-        const double rnn = residual_norm(En);
-        const double phin = merit(En);
+        eval_seeded_X(c, Xn, *trial);
+        const double rnn = residual_norm(*trial);
+        const double phin = merit(*trial);
         if (phin < (1.0 - 2e-4 * alpha) * phi || rnn < opt.tolerance) {
           rn = rnn;
           phi = phin;
@@ -284,11 +302,11 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
       alpha *= 0.5;
     }
     ++iters;
-    if (!accepted) return false;
+    if (!accepted) return done(false);
     for (int k = 0; k < 4; ++k) X[k] = Xn[k];
-    E = En;
+    std::swap(cur, trial);
   }
-  return rn < opt.tolerance;
+  return done(rn < opt.tolerance);
 }
 
 // Consistent tangent and suction sensitivity from the converged point.
@@ -296,14 +314,15 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
              Mat6& C, Vec6& dsig_dsi) {
   D4 zs[4];
   for (int k = 0; k < 4; ++k) zs[k] = D4::variable(c.z[k], k);
-  const Eval<D4> Ez = evaluate(c, X, zs);
+  Eval<D4> Ez;
+  evaluate(c, X, zs, Ez);
   const Mat4 J = jacobian(Ex);
   Mat4 Rz;
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) Rz(i, k) = Ez.r[i].d[k];
   Lu4 lu;
   Mat4 dXdz;
-  if (lu.factor(J)) {
+  if (lu.factor(J, c.si ? 4 : 3)) {
     for (int k = 0; k < 4; ++k) dXdz.col(k) = -lu.solve(Rz.col(k));
   } else {
     dXdz.setConstant(NAN);  // flagged by the finite check of the caller
@@ -533,12 +552,12 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   using D2 = Dual<2>;
   D2 Sr_d(Sr1);
   Sr_d.d[1] = sv1.dSr;
-  const ElasticStep<D2> el_d = elastic_step(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
+  const ElasticStep<D2> el_d = elastic_step_mixed(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
   const ElasticStep<double> el{el_d.p.v, el_d.K_sec.v};
   const double G_tr = P.shear_factor() * el.K_sec;
   const double q_tr =
       std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G_tr * c.z[1] + 4.0 * G_tr * G_tr * c.z[2])));
-  const double pc_tr = pc(p0_tr, si1);
+  const double pc_tr = preconsolidation_pc(p0_tr, lam, P);
   c.pref = std::max({std::abs(pn), std::abs(el.p), pc_tr + ps, P.p_min});
 
   auto finish = [&](const double* X, const Eval<D4>& E, Status st) {
@@ -614,7 +633,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return out;
   }
   if (!c.lc) {
-    E = eval_seeded_X(c, X);
+    eval_seeded_X(c, X, E);
     finish(X, E, c.si ? Status::plastic : Status::elastic);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
     out.step_factor = 2.0;
