@@ -39,7 +39,7 @@ struct Ctx {
   double Sr, dSr, lam, dlam;
   // Constants of the step: ln rc and ln(p0*_n / Pr) (pc is evaluated from the latter, so that
   // p0*_{n+1} itself is needed only once, at the converged point).
-  double ln_rc, ln_p0n;
+  double ln_rc, ln_p0n, shear;  // shear: G / K
   bool lc = false, si = false;  // active mechanisms
   bool corner = false;          // Rowe corner at q = 0: the stress returns to the p axis
 };
@@ -132,7 +132,7 @@ void evaluate(const Ctx& c, const SX* X, const SZ* z, Eval<D4>& e) {
   e.dev_sp = -dls;
   const S eps_e = dev - e.dev_mp - e.dev_sp;
   const ElasticStep<S> el = elastic_step_mixed(c.pn, eps_e, Sr, c.v, P);
-  e.G = P.shear_factor() * el.K_sec;
+  e.G = c.shear * el.K_sec;
   using std::sqrt;
   S q2 = 1.5 * (c.ss + 4.0 * e.G * b + 4.0 * e.G * e.G * cc);
   if (value(q2) < 0.0) q2 = S(0.0);
@@ -371,6 +371,14 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
   }
 }
 
+// subloading_ratio of model/yield.hpp with ln rc given.
+double subloading_ratio_ln(double p, double q, double pc, double ps, const CasmfParams& P,
+                           double ln_rc) {
+  const double Pt = p + ps;
+  const double g = Pt * std::exp(ln_rc * eta_bar_pow(q, Pt, P));
+  return P.subloading_form == SubloadingForm::apex ? g / (pc + ps) : (g - ps) / pc;
+}
+
 bool finite_state(const MaterialState& s) {
   return s.sig.allFinite() && std::isfinite(s.p0) && std::isfinite(s.s0) && std::isfinite(s.R) &&
          std::isfinite(s.e);
@@ -541,6 +549,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.lam = lam;
   c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * ebeta;
   c.ln_rc = P.ln_rc();
+  c.shear = P.shear_factor();
   c.ln_p0n = std::log(n.p0 / P.Pr);
 
   // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
@@ -580,7 +589,8 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
       tangent(c, X, E, sn, de, out.tangent, out.dsig_dsi);
       out.dsig_dT = out.dsig_dsi * dsi_dT - out.tangent * ((P.alpha_T / 3.0) * I);
     }
-    if (!finite_state(s) || !out.tangent.allFinite()) out.status = Status::failed;
+    // without the tangent, out.tangent keeps its zero initial value
+    if (!finite_state(s) || (opt.tangent && !out.tangent.allFinite())) out.status = Status::failed;
   };
 
   // Return to the apex of the subloading surface (p* = -ps, q = 0): the stress cannot carry
@@ -622,7 +632,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return out;
   }
 
-  const double R_tr = subloading_ratio(el.p, q_tr, pc_tr, ps, P);
+  const double R_tr = subloading_ratio_ln(el.p, q_tr, pc_tr, ps, P, c.ln_rc);
   c.lc = P.subloading ? R_tr > n.R : R_tr > 1.0;
   double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
   Eval<D4> E;
