@@ -102,9 +102,9 @@ ElasticStep<S> elastic_step_mixed(double pn, const S& eps, const SR& Sr, double 
 
 // The residual. X and z each either carry derivatives (Dual<4>) or are constants (double): the
 // Newton iterations differentiate with respect to X, the tangent with respect to z.
-template <class SX, class SZ>
-void evaluate(const Ctx& c, const SX* X, const SZ* z, Eval<D4>& e) {
-  using S = D4;
+// With both constant (S = double) it gives the values alone.
+template <class S, class SX, class SZ>
+void evaluate(const Ctx& c, const SX* X, const SZ* z, Eval<S>& e) {
   using std::exp;
   const CasmfParams& P = *c.P;
   const SZ& dev = z[0];
@@ -174,20 +174,37 @@ double s0_value(const Ctx& c, const Eval<D4>& e) {
   return harden_s0(c.s0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.lam, c.v, *c.P);
 }
 
-double residual_norm(const Eval<D4>& e) {
+template <class S>
+double residual_norm(const Eval<S>& e) {
   double m = 0.0;
-  for (const D4& r : e.r) {
-    if (!std::isfinite(r.v)) return INFINITY;
-    m = std::max(m, std::abs(r.v));
+  for (const S& r : e.r) {
+    if (!std::isfinite(value(r))) return INFINITY;
+    m = std::max(m, std::abs(value(r)));
   }
   return m;
 }
 
 // Merit function of the line search: the Newton step is a descent direction of |r|^2.
-double merit(const Eval<D4>& e) {
+template <class S>
+double merit(const Eval<S>& e) {
   double m = 0.0;
-  for (const D4& r : e.r) m += r.v * r.v;
+  for (const S& r : e.r) m += value(r) * value(r);
   return std::isfinite(m) ? m : INFINITY;
+}
+
+// The values of a residual evaluation, without derivatives.
+void copy_values(const Eval<double>& a, Eval<D4>& b) {
+  for (int i = 0; i < 4; ++i) b.r[i] = a.r[i];
+  b.p = a.p;
+  b.q = a.q;
+  b.G = a.G;
+  b.qtr = a.qtr;
+  b.s0 = a.s0;
+  b.R = a.R;
+  b.dev_mp = a.dev_mp;
+  b.deq_mp = a.deq_mp;
+  b.dev_sp = a.dev_sp;
+  b.pc = a.pc;
 }
 
 void eval_seeded_X(const Ctx& c, const double* X, Eval<D4>& e) {
@@ -259,6 +276,7 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
   Eval<D4> buf;
   Eval<D4>* cur = &E;
   Eval<D4>* trial = &buf;
+  Eval<double> Ev{};  // values-only trial evaluations
   auto done = [&](bool ok) {
     if (cur != &E) E = *cur;
     return ok;
@@ -282,16 +300,34 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
     double alpha = 1.0;
     bool accepted = false;
     double Xn[4];
+    // Without the tangent, the derivatives at the solution are never used. When the quadratic
+    // model says this step is the last one (rn^2 < tolerance), the trial point is evaluated in
+    // values first, and again with derivatives only if Newton has to go on.
+    const bool values_first = !opt.tangent && rn * rn < opt.tolerance;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
       if (c.corner) Xn[1] = 0.0;  // q = 0 exactly in the corner
       min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
       if (Xn[1] < 0.0) hit_q0 = true;
       if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {
-        eval_seeded_X(c, Xn, *trial);
-        const double rnn = residual_norm(*trial);
-        const double phin = merit(*trial);
+        double rnn, phin;
+        if (values_first) {
+          evaluate(c, Xn, c.z, Ev);
+          rnn = residual_norm(Ev);
+          phin = merit(Ev);
+        } else {
+          eval_seeded_X(c, Xn, *trial);
+          rnn = residual_norm(*trial);
+          phin = merit(*trial);
+        }
         if (phin < (1.0 - 2e-4 * alpha) * phi || rnn < opt.tolerance) {
+          if (values_first && rnn < opt.tolerance) {
+            copy_values(Ev, *trial);
+          } else if (values_first) {
+            eval_seeded_X(c, Xn, *trial);
+            rnn = residual_norm(*trial);
+            phin = merit(*trial);
+          }
           rn = rnn;
           phi = phin;
           record(rn);

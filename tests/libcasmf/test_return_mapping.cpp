@@ -71,6 +71,43 @@ TEST(ReturnMapping, PlasticStepsEndOnTheSubloadingSurface) {
   }
 }
 
+// Without the tangent, Newton evaluates its last iterate in values only: the state, status and
+// iteration count are those of the call with the tangent, to round-off.
+TEST(ReturnMapping, StateWithoutTheTangentIsTheSame) {
+  for (const char* t : {"table1", "table2", "table3", "table1 associated"}) {
+    const std::string name(t);
+    CasmfParams P = table(name.substr(0, 6)).params;
+    if (name.size() > 6) P.flow_rule = FlowRule::associated;
+    const CasmfModel m(P);
+    const double si = 0.3e6;
+    MaterialState s = m.initial_state(-0.6e6 * identity6(), 0.62e6, 0.35e6, 1.21, si);
+    IntegrateOptions off;
+    off.tangent = false;
+    int plastic = 0, with_si = 0;
+    for (int k = 0; k < 150; ++k) {
+      // loading, and every third step cooling past s0 (LC and SI together)
+      const double si1 = k % 3 == 2 ? std::max(si, s.s0) * 1.02 : si;
+      const StepInput in = at_suction(voigt(1e-4, 1e-4, -6e-4, 5e-5 * (k % 7)), si, si1);
+      const StepResult a = m.integrate(s, in);
+      const StepResult b = m.integrate(s, in, off);
+      ASSERT_NE(a.status, Status::failed) << t << " step " << k;
+      EXPECT_EQ(a.status, b.status) << t << " step " << k;
+      EXPECT_EQ(a.iterations, b.iterations) << t << " step " << k;
+      const double scale = a.state.sig.cwiseAbs().maxCoeff() + m.pc(a.state.p0, si1);
+      EXPECT_LT((a.state.sig - b.state.sig).cwiseAbs().maxCoeff(), 1e-12 * scale) << t << " " << k;
+      EXPECT_NEAR(a.state.p0, b.state.p0, 1e-12 * a.state.p0);
+      EXPECT_NEAR(a.state.s0, b.state.s0, 1e-12 * (a.state.s0 + kAtmosphere));
+      EXPECT_NEAR(a.state.R, b.state.R, 1e-12);
+      EXPECT_TRUE(b.tangent.isZero(0.0));
+      if (a.status == Status::plastic) ++plastic;
+      if (a.si_active && a.iterations > 0) ++with_si;
+      s = a.state;
+    }
+    EXPECT_GT(plastic, 100) << t;
+    EXPECT_GT(with_si, 10) << t;
+  }
+}
+
 TEST(ReturnMapping, UnfrozenModelIsCasmWithSubloading) {
   // At si = 0 the frozen-soil parameters (Ki, kt, r, beta, kappa_s) have no effect.
   CasmfParams A = table("table1").params;
