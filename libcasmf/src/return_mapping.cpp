@@ -37,33 +37,91 @@ struct Ctx {
   double pref;             // stress scale of the residual
   // Functions of the end-of-step suction only, evaluated once per step with their derivatives.
   double Sr, dSr, lam, dlam;
+  // Constants of the step: ln rc and ln(p0*_n / Pr) (pc is evaluated from the latter, so that
+  // p0*_{n+1} itself is needed only once, at the converged point).
+  double ln_rc, ln_p0n, shear;  // shear: G / K
   bool lc = false, si = false;  // active mechanisms
   bool corner = false;          // Rowe corner at q = 0: the stress returns to the p axis
 };
 
+// The residual and its intermediate quantities, all carrying d/dX or d/dz. p0*_{n+1} and, when
+// the SI mechanism is inactive, s0_{n+1} are not part of the residual: see p0_value, s0_value.
 template <class S>
 struct Eval {
   S r[4];
-  S p, q, G, qtr, p0, s0, R, dev_mp, deq_mp, dev_sp, pc;
+  S p, q, G, qtr, s0, R, dev_mp, deq_mp, dev_sp, pc;
 };
 
-template <class S>
-Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
-  const CasmfParams& P = *c.P;
-  const S& dev = z[0];
-  const S& b = z[1];
-  const S& cc = z[2];
-  const S& si = z[3];
-  const S Sr = chain(c.Sr, c.dSr, si);
-  const S lam = chain(c.lam, c.dlam, si);
-  const S ps = P.kt * si;
+// expm1 with its derivative, exp = 1 + expm1, from the same call.
+inline double expm1_d(double x) {
+  return std::expm1(x);
+}
+template <int N>
+inline Dual<N> expm1_d(const Dual<N>& x) {
+  const double e = std::expm1(x.v);
+  return Dual<N>::chain(e, 1.0 + e, x);
+}
 
-  Eval<S> e;
-  e.p = X[0] * c.pref;
-  e.q = X[1] * c.pref;
-  const S& dl = X[2];
-  const S& dls = X[3];
-  const S Pt = e.p + ps;
+// elastic_step (model/elasticity.hpp) with the saturation of its own type (a constant in the
+// Newton evaluations, so its derivative arithmetic is skipped) and one transcendental call on the
+// usual branch: p = p_n + (p_n + c) expm1(a eps), K_sec = (p_n + c) a expm1(a eps) / (a eps).
+template <class S, class SR>
+ElasticStep<S> elastic_step_mixed(double pn, const S& eps, const SR& Sr, double v,
+                                  const CasmfParams& P) {
+  using std::exp;
+  using std::log;
+  const double a = v / P.kappa;
+  const double pm = P.p_min;
+  const SR ki = (1.0 - Sr) * P.Ki;
+  const SR c = ki / a;
+  const SR Kmin = a * pm + ki;
+  auto secant = [&](const S& p) -> S {
+    return std::abs(value(eps)) > 1e-13 ? S((p - pn) / eps) : S(Kmin);
+  };
+  if (pn >= pm) {
+    const S x = a * eps;
+    const S em1 = expm1_d(x);
+    const SR pnc = pn + c;
+    const S p = pnc * em1 + pn;
+    if (value(p) >= pm) {
+      const S ratio = std::abs(value(x)) < 1e-4
+                          ? S(1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))))
+                          : S(em1 / x);
+      return {p, pnc * a * ratio};
+    }
+    const SR eps1 = log((pm + c) / (pn + c)) / a;  // strain at which p reaches p_min
+    const S p2 = pm + Kmin * (eps - eps1);
+    return {p2, secant(p2)};
+  }
+  const S p = pn + Kmin * eps;
+  if (value(p) <= pm) return {p, S(Kmin)};
+  const SR eps1 = (pm - pn) / Kmin;
+  const S p2 = (pm + c) * exp(a * (eps - eps1)) - c;
+  return {p2, secant(p2)};
+}
+
+// The residual. X and z each either carry derivatives (Dual<4>) or are constants (double): the
+// Newton iterations differentiate with respect to X, the tangent with respect to z.
+// With both constant (S = double) it gives the values alone.
+template <class S, class SX, class SZ>
+void evaluate(const Ctx& c, const SX* X, const SZ* z, Eval<S>& e) {
+  using std::exp;
+  const CasmfParams& P = *c.P;
+  const SZ& dev = z[0];
+  const SZ& b = z[1];
+  const SZ& cc = z[2];
+  const SZ& si = z[3];
+  const SZ Sr = chain(c.Sr, c.dSr, si);
+  const SZ lam = chain(c.lam, c.dlam, si);
+  const SZ ps = P.kt * si;
+
+  const SX p = X[0] * c.pref;
+  const SX q = X[1] * c.pref;
+  e.p = p;
+  e.q = q;
+  const SX& dl = X[2];
+  const SX& dls = X[3];
+  const S Pt = p + ps;
   S m_v(0.0), m_q(0.0);
   if (c.lc) {
     const FlowDirection<S> f = lc_flow(e.q, Pt, P);
@@ -73,8 +131,8 @@ Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
   e.dev_mp = dl * m_v;
   e.dev_sp = -dls;
   const S eps_e = dev - e.dev_mp - e.dev_sp;
-  const ElasticStep<S> el = elastic_step(c.pn, eps_e, Sr, c.v, P);
-  e.G = P.shear_factor() * el.K_sec;
+  const ElasticStep<S> el = elastic_step_mixed(c.pn, eps_e, Sr, c.v, P);
+  e.G = c.shear * el.K_sec;
   using std::sqrt;
   S q2 = 1.5 * (c.ss + 4.0 * e.G * b + 4.0 * e.G * e.G * cc);
   if (value(q2) < 0.0) q2 = S(0.0);
@@ -84,71 +142,121 @@ Eval<S> evaluate(const Ctx& c, const S* X, const S* z) {
   e.deq_mp = S(0.0);
   if (c.lc && value(e.qtr) > 0.0) e.deq_mp = c.corner ? e.qtr / (3.0 * e.G) : dl * m_q;
   e.r[0] = (e.p - el.p) / c.pref;
-  e.r[1] = c.corner ? X[1] : (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
-  e.p0 = harden_p0(c.p0n, e.dev_sp, e.dev_mp, Sr, c.v, P);
-  e.s0 = harden_s0(c.s0n, e.dev_sp, e.dev_mp, Sr, lam, c.v, P);
+  e.r[1] = c.corner ? S(X[1]) : (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
+  // pc(p0*_{n+1}) with ln(p0*_{n+1}/Pr) = ln(p0*_n/Pr) + v/(lambda0 - kappa) (Sr de_v^sp + de_v^mp)
+  // (model/hardening.hpp, model/yield.hpp)
+  const S h = c.v / (P.lambda0 - P.kappa) * (Sr * e.dev_sp + e.dev_mp);
+  e.pc = P.Pr * exp((P.lambda0 - P.kappa) / (lam - P.kappa) * (c.ln_p0n + h));
   e.R = P.subloading ? evolve_R(c.Rn, e.dev_mp, e.deq_mp, P) : S(1.0);
-  e.pc = preconsolidation_pc(e.p0, lam, P);
-  e.r[2] = c.lc ? yield_function(e.p, e.q, e.pc, ps, e.R, P) : dl;
-  e.r[3] = c.si ? (e.s0 - si) / (si + kAtmosphere) : dls;
-  return e;
+  if (c.lc) {
+    // yield_function of model/yield.hpp
+    using std::log;
+    const S size = P.subloading_form == SubloadingForm::apex ? e.R * (e.pc + ps) : e.R * e.pc + ps;
+    e.r[2] = eta_bar_pow(e.q, Pt, P) + log(Pt / size) / c.ln_rc;
+  } else {
+    e.r[2] = dl;
+  }
+  if (c.si) {
+    e.s0 = (c.s0n + kAtmosphere) * exp(-c.v / (lam - P.kappa_s) * (e.dev_sp + Sr * e.dev_mp)) -
+           kAtmosphere;
+    e.r[3] = (e.s0 - si) / (si + kAtmosphere);
+  } else {
+    e.r[3] = dls;
+  }
 }
 
-double residual_norm(const Eval<D4>& e) {
+// p0*_{n+1} and s0_{n+1} at a solution (model/hardening.hpp).
+double p0_value(const Ctx& c, const Eval<D4>& e) {
+  return harden_p0(c.p0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.v, *c.P);
+}
+double s0_value(const Ctx& c, const Eval<D4>& e) {
+  if (c.si) return e.s0.v;
+  return harden_s0(c.s0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.lam, c.v, *c.P);
+}
+
+template <class S>
+double residual_norm(const Eval<S>& e) {
   double m = 0.0;
-  for (const D4& r : e.r) {
-    if (!std::isfinite(r.v)) return INFINITY;
-    m = std::max(m, std::abs(r.v));
+  for (const S& r : e.r) {
+    if (!std::isfinite(value(r))) return INFINITY;
+    m = std::max(m, std::abs(value(r)));
   }
   return m;
 }
 
 // Merit function of the line search: the Newton step is a descent direction of |r|^2.
-double merit(const Eval<D4>& e) {
+template <class S>
+double merit(const Eval<S>& e) {
   double m = 0.0;
-  for (const D4& r : e.r) m += r.v * r.v;
+  for (const S& r : e.r) m += value(r) * value(r);
   return std::isfinite(m) ? m : INFINITY;
 }
 
-Eval<D4> eval_seeded_X(const Ctx& c, const double* X) {
-  D4 Xd[4], zd[4];
-  for (int k = 0; k < 4; ++k) {
-    Xd[k] = D4::variable(X[k], k);
-    zd[k] = D4(c.z[k]);
-  }
-  return evaluate<D4>(c, Xd, zd);
+// The values of a residual evaluation, without derivatives.
+void copy_values(const Eval<double>& a, Eval<D4>& b) {
+  for (int i = 0; i < 4; ++i) b.r[i] = a.r[i];
+  b.p = a.p;
+  b.q = a.q;
+  b.G = a.G;
+  b.qtr = a.qtr;
+  b.s0 = a.s0;
+  b.R = a.R;
+  b.dev_mp = a.dev_mp;
+  b.deq_mp = a.deq_mp;
+  b.dev_sp = a.dev_sp;
+  b.pc = a.pc;
+}
+
+void eval_seeded_X(const Ctx& c, const double* X, Eval<D4>& e) {
+  D4 Xd[4];
+  for (int k = 0; k < 4; ++k) Xd[k] = D4::variable(X[k], k);
+  evaluate(c, Xd, c.z, e);
 }
 
 // LU with partial pivoting of a 4x4 matrix in place (Eigen's generic path is slow at this
-// size). Returns false if singular.
+// size). Returns false if singular. With n = 3 the last row must be (0, 0, 0, 1), as it is when
+// the SI mechanism is inactive (r3 = dlambda_s): it is then left out of the elimination, which
+// gives the same factors as the full elimination, without its operations on zeros.
 struct Lu4 {
-  Mat4 a;
-  int piv[4];
-  bool factor(const Mat4& m) {
-    a = m;
-    for (int k = 0; k < 4; ++k) {
+  double a[4][4];  // row-major: rows are swapped whole
+  int piv[4] = {0, 1, 2, 3};
+  int n = 4;
+  bool factor(const Mat4& m, int rows = 4) {
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) a[i][j] = m(i, j);
+    n = rows;
+    return n == 3 ? eliminate<3>() : eliminate<4>();
+  }
+  Vec4 solve(const Vec4& b) const { return n == 3 ? substitute<3>(b) : substitute<4>(b); }
+
+ private:
+  template <int N>
+  bool eliminate() {
+    for (int k = 0; k < N; ++k) {
       int p = k;
-      for (int i = k + 1; i < 4; ++i)
-        if (std::abs(a(i, k)) > std::abs(a(p, k))) p = i;
+      for (int i = k + 1; i < N; ++i)
+        if (std::abs(a[i][k]) > std::abs(a[p][k])) p = i;
       piv[k] = p;
-      if (!(std::abs(a(p, k)) > 0.0)) return false;
-      if (p != k) a.row(p).swap(a.row(k));
-      const double inv = 1.0 / a(k, k);
-      for (int i = k + 1; i < 4; ++i) {
-        a(i, k) *= inv;
-        for (int j = k + 1; j < 4; ++j) a(i, j) -= a(i, k) * a(k, j);
+      if (!(std::abs(a[p][k]) > 0.0)) return false;
+      if (p != k)
+        for (int j = 0; j < 4; ++j) std::swap(a[p][j], a[k][j]);
+      const double inv = 1.0 / a[k][k];
+      for (int i = k + 1; i < N; ++i) {
+        a[i][k] *= inv;
+        for (int j = k + 1; j < 4; ++j) a[i][j] -= a[i][k] * a[k][j];
       }
     }
     return true;
   }
-  Vec4 solve(Vec4 b) const {
+  template <int N>
+  Vec4 substitute(Vec4 b) const {
     // rows were swapped whole (L included), so P b first, then L y = P b
-    for (int k = 0; k < 4; ++k) std::swap(b[k], b[piv[k]]);
-    for (int k = 0; k < 4; ++k)
-      for (int i = k + 1; i < 4; ++i) b[i] -= a(i, k) * b[k];
+    for (int k = 0; k < N; ++k) std::swap(b[k], b[piv[k]]);
+    for (int k = 0; k < N; ++k)
+      for (int i = k + 1; i < N; ++i) b[i] -= a[i][k] * b[k];
     for (int k = 3; k >= 0; --k) {
-      for (int j = k + 1; j < 4; ++j) b[k] -= a(k, j) * b[j];
-      b[k] /= a(k, k);
+      for (int j = k + 1; j < 4; ++j) b[k] -= a[k][j] * b[j];
+      b[k] /= a[k][k];
     }
     return b;
   }
@@ -165,7 +273,17 @@ Mat4 jacobian(const Eval<D4>& e) {
 bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Eval<D4>& E,
             double& min_P, bool& hit_q0) {
   const double ps = c.P->kt * c.z[3];
-  E = eval_seeded_X(c, X);
+  const int rows = c.si ? 4 : 3;
+  // two buffers: the accepted point and the line-search trial, swapped on acceptance
+  Eval<D4> buf;
+  Eval<D4>* cur = &E;
+  Eval<D4>* trial = &buf;
+  Eval<double> Ev{};  // values-only trial evaluations
+  auto done = [&](bool ok) {
+    if (cur != &E) E = *cur;
+    return ok;
+  };
+  eval_seeded_X(c, X, E);
   double rn = residual_norm(E);
   double phi = merit(E);
   auto record = [&](double v) {
@@ -173,28 +291,45 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
   };
   record(rn);
   for (int it = 0; it < opt.max_iterations; ++it) {
-    if (rn < opt.tolerance) return true;
-    const Mat4 J = jacobian(E);
+    if (rn < opt.tolerance) return done(true);
+    const Mat4 J = jacobian(*cur);
     Vec4 rhs;
-    for (int i = 0; i < 4; ++i) rhs[i] = -E.r[i].v;
+    for (int i = 0; i < 4; ++i) rhs[i] = -cur->r[i].v;
     Lu4 lu;
-    if (!lu.factor(J)) return false;
+    if (!lu.factor(J, rows)) return done(false);
     const Vec4 dX = lu.solve(rhs);
-    if (!dX.allFinite()) return false;
+    if (!dX.allFinite()) return done(false);
     double alpha = 1.0;
     bool accepted = false;
     double Xn[4];
-    Eval<D4> En;
+    // Without the tangent, the derivatives at the solution are never used. When the quadratic
+    // model says this step is the last one (rn^2 < tolerance), the trial point is evaluated in
+    // values first, and again with derivatives only if Newton has to go on.
+    const bool values_first = !opt.tangent && rn * rn < opt.tolerance;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
       if (c.corner) Xn[1] = 0.0;  // q = 0 exactly in the corner
       min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
       if (Xn[1] < 0.0) hit_q0 = true;
       if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {
-        En = eval_seeded_X(c, Xn);
-        const double rnn = residual_norm(En);
-        const double phin = merit(En);
+        double rnn, phin;
+        if (values_first) {
+          evaluate(c, Xn, c.z, Ev);
+          rnn = residual_norm(Ev);
+          phin = merit(Ev);
+        } else {
+          eval_seeded_X(c, Xn, *trial);
+          rnn = residual_norm(*trial);
+          phin = merit(*trial);
+        }
         if (phin < (1.0 - 2e-4 * alpha) * phi || rnn < opt.tolerance) {
+          if (values_first && rnn < opt.tolerance) {
+            copy_values(Ev, *trial);
+          } else if (values_first) {
+            eval_seeded_X(c, Xn, *trial);
+            rnn = residual_norm(*trial);
+            phin = merit(*trial);
+          }
           rn = rnn;
           phi = phin;
           record(rn);
@@ -205,29 +340,27 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
       alpha *= 0.5;
     }
     ++iters;
-    if (!accepted) return false;
+    if (!accepted) return done(false);
     for (int k = 0; k < 4; ++k) X[k] = Xn[k];
-    E = En;
+    std::swap(cur, trial);
   }
-  return rn < opt.tolerance;
+  return done(rn < opt.tolerance);
 }
 
 // Consistent tangent and suction sensitivity from the converged point.
 void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, const Vec6& de,
              Mat6& C, Vec6& dsig_dsi) {
-  D4 Xc[4], zs[4];
-  for (int k = 0; k < 4; ++k) {
-    Xc[k] = D4(X[k]);
-    zs[k] = D4::variable(c.z[k], k);
-  }
-  const Eval<D4> Ez = evaluate<D4>(c, Xc, zs);
+  D4 zs[4];
+  for (int k = 0; k < 4; ++k) zs[k] = D4::variable(c.z[k], k);
+  Eval<D4> Ez;
+  evaluate(c, X, zs, Ez);
   const Mat4 J = jacobian(Ex);
   Mat4 Rz;
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) Rz(i, k) = Ez.r[i].d[k];
   Lu4 lu;
   Mat4 dXdz;
-  if (lu.factor(J)) {
+  if (lu.factor(J, c.si ? 4 : 3)) {
     for (int k = 0; k < 4; ++k) dXdz.col(k) = -lu.solve(Rz.col(k));
   } else {
     dXdz.setConstant(NAN);  // flagged by the finite check of the caller
@@ -274,6 +407,14 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
     }
     dsig_dsi[i] = str_i * gratio[3] + de2_i * gG[3] - (i < 3 ? gp[3] : 0.0);
   }
+}
+
+// subloading_ratio of model/yield.hpp with ln rc given.
+double subloading_ratio_ln(double p, double q, double pc, double ps, const CasmfParams& P,
+                           double ln_rc) {
+  const double Pt = p + ps;
+  const double g = Pt * std::exp(ln_rc * eta_bar_pow(q, Pt, P));
+  return P.subloading_form == SubloadingForm::apex ? g / (pc + ps) : (g - ps) / pc;
 }
 
 bool finite_state(const MaterialState& s) {
@@ -445,6 +586,9 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.dSr = sv1.dSr;
   c.lam = lam;
   c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * ebeta;
+  c.ln_rc = P.ln_rc();
+  c.shear = P.shear_factor();
+  c.ln_p0n = std::log(n.p0 / P.Pr);
 
   // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
   c.si = si1 > n.s0;
@@ -455,12 +599,12 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   using D2 = Dual<2>;
   D2 Sr_d(Sr1);
   Sr_d.d[1] = sv1.dSr;
-  const ElasticStep<D2> el_d = elastic_step(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
+  const ElasticStep<D2> el_d = elastic_step_mixed(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
   const ElasticStep<double> el{el_d.p.v, el_d.K_sec.v};
   const double G_tr = P.shear_factor() * el.K_sec;
   const double q_tr =
       std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G_tr * c.z[1] + 4.0 * G_tr * G_tr * c.z[2])));
-  const double pc_tr = pc(p0_tr, si1);
+  const double pc_tr = preconsolidation_pc(p0_tr, lam, P);
   c.pref = std::max({std::abs(pn), std::abs(el.p), pc_tr + ps, P.p_min});
 
   auto finish = [&](const double* X, const Eval<D4>& E, Status st) {
@@ -469,8 +613,9 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     const double p = E.p.v, q = E.q.v, G = E.G.v, qtr = E.qtr.v;
     const Vec6 str = sn + 2.0 * G * de;
     s.sig = -p * I + (qtr > 0.0 ? (q / qtr) * str : str);
-    s.p0 = E.p0.v;
-    s.s0 = c.si ? si1 : std::max(E.s0.v, 0.0);  // compaction cannot push the threshold below 0
+    s.p0 = p0_value(c, E);
+    s.s0 =
+        c.si ? si1 : std::max(s0_value(c, E), 0.0);  // compaction cannot push the threshold below 0
     s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
     s.ev_p += E.dev_mp.v + E.dev_sp.v;
     s.eq_p += E.deq_mp.v;
@@ -482,7 +627,8 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
       tangent(c, X, E, sn, de, out.tangent, out.dsig_dsi);
       out.dsig_dT = out.dsig_dsi * dsi_dT - out.tangent * ((P.alpha_T / 3.0) * I);
     }
-    if (!finite_state(s) || !out.tangent.allFinite()) out.status = Status::failed;
+    // without the tangent, out.tangent keeps its zero initial value
+    if (!finite_state(s) || (opt.tangent && !out.tangent.allFinite())) out.status = Status::failed;
   };
 
   // Return to the apex of the subloading surface (p* = -ps, q = 0): the stress cannot carry
@@ -524,7 +670,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return out;
   }
 
-  const double R_tr = subloading_ratio(el.p, q_tr, pc_tr, ps, P);
+  const double R_tr = subloading_ratio_ln(el.p, q_tr, pc_tr, ps, P, c.ln_rc);
   c.lc = P.subloading ? R_tr > n.R : R_tr > 1.0;
   double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
   Eval<D4> E;
@@ -535,7 +681,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return out;
   }
   if (!c.lc) {
-    E = eval_seeded_X(c, X);
+    eval_seeded_X(c, X, E);
     finish(X, E, c.si ? Status::plastic : Status::elastic);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
     out.step_factor = 2.0;
@@ -574,7 +720,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
       X[3] = 0.0;
       continue;
     }
-    if (!c.si && si1 > 0.0 && E.s0.v < si1) {
+    if (!c.si && si1 > 0.0 && s0_value(c, E) < si1) {
       c.si = true;
       continue;
     }
