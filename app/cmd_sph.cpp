@@ -147,8 +147,8 @@ int run_mechanical_scene(sph::Model& m, const Args& a, const std::string& file) 
 }
 
 int run_sph(const std::vector<std::string>& argv) {
-  const Args a =
-      parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads"}, {"check", "quiet"});
+  const Args a = parse(argv, {"out", "dx", "end", "integrator", "rtol", "threads", "restart"},
+                       {"check", "quiet"});
   if (a.positional.size() != 1)
     throw UsageError("usage: casmf sph SCENE.json [--out DIR] [--check]");
   set_threads(a);
@@ -163,6 +163,12 @@ int run_sph(const std::vector<std::string>& argv) {
   o.progress = !a.flag("quiet");
   o.figures = true;
   o.argv = argv_strings(argv);
+  o.restart = a.option("restart", "");
+  if (!o.restart.empty() && !m->mech)
+    throw UsageError("--restart: only coupled scenes write and read checkpoints");
+  if (!o.restart.empty() && std::filesystem::absolute(o.out_dir) ==
+                                std::filesystem::absolute(o.restart).parent_path().parent_path())
+    throw UsageError("--restart: give a new --out folder (the checkpoint's run is kept)");
   const sph::RunResult r = sph::run(*m, o);
   std::printf("%s: %ld steps, %.3g s wall, %.3g particle-steps/s\n", s.name.c_str(), r.steps,
               r.wall_s, r.wall_s > 0 ? r.steps * double(m->P().n_real) / r.wall_s : 0.0);
@@ -179,7 +185,8 @@ int run_sph(const std::vector<std::string>& argv) {
 
 const CommandRegistrar sph_reg({"sph",
                                 "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
-                                "[--integrator explicit|cvode] [--rtol R] [--threads N]",
+                                "[--integrator explicit|cvode] [--rtol R] [--threads N] "
+                                "[--restart CKPT]",
                                 "run an SPH scene (thermal or mechanical physics)", run_sph});
 
 // ---- casmf bench sph ----

@@ -8,8 +8,9 @@ std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
   auto c = std::make_shared<CouplingSpec>();
   if (!scene.has("coupling")) return c;
   const JsonReader r = scene.object("coupling");
-  r.only({"dt_h_max_s", "mechanical_steps", "dt_m_s", "time_scaling_max",
-          "geometry_refresh_over_dx", "reference"});
+  r.only({"dt_h_max_s", "mechanical_steps", "dt_m_s", "time_scaling_max", "time_scaling_min",
+          "geometry_refresh_over_dx", "adaptive_scaling", "failure", "checkpoint_interval_s",
+          "runaway_velocity_m_s", "reference"});
   c->dt_h_max = r.number("dt_h_max_s", "the largest macro (heat and water) step (s)", INFINITY);
   if (!(c->dt_h_max > 0.0)) r.fail("dt_h_max_s", "expected a step > 0 (s)");
   c->mech_steps = r.integer("mechanical_steps", "the mechanical steps per macro step N_m", 1);
@@ -22,6 +23,42 @@ std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
   c->geometry_refresh_over_dx = r.number(
       "geometry_refresh_over_dx", "the motion that triggers a neighbour rebuild, over dx (-)", 0.1);
   if (!(c->geometry_refresh_over_dx > 0.0)) r.fail("geometry_refresh_over_dx", "expected > 0 (-)");
+  c->scale_min = r.number("time_scaling_min", "the floor of the time scaling (-)", 1.0);
+  if (!(c->scale_min >= 1.0 && c->scale_min <= c->scale_max))
+    r.fail("time_scaling_min", "expected 1 <= time_scaling_min <= time_scaling_max (-)");
+  if (r.has("adaptive_scaling")) {
+    const JsonReader a = r.object("adaptive_scaling");
+    a.only({"v_rms_m_s", "grow", "quiet_steps"});
+    if (!a.has("v_rms_m_s"))
+      a.fail("v_rms_m_s", "missing: expected the rms velocity that halves the scaling (m/s)");
+    c->adaptive.v_rms = a.number("v_rms_m_s", "the rms velocity that halves the scaling (m/s)");
+    if (!(c->adaptive.v_rms > 0.0)) a.fail("v_rms_m_s", "expected > 0 (m/s)");
+    c->adaptive.grow = a.number("grow", "the growth factor of a quiet spell (-)", 1.5);
+    if (!(c->adaptive.grow > 1.0)) a.fail("grow", "expected > 1 (-)");
+    c->adaptive.quiet_steps = a.integer("quiet_steps", "macro steps of a quiet spell", 20);
+    if (c->adaptive.quiet_steps < 1) a.fail("quiet_steps", "expected >= 1");
+  }
+  if (r.has("failure")) {
+    const JsonReader f = r.object("failure");
+    f.only({"probe", "rate_m_s", "arrest_rate_m_s"});
+    FailureMonitor fm;
+    if (!f.has("probe")) f.fail("probe", "missing: expected the name of a probe");
+    fm.probe = f.string("probe", "the name of a probe");
+    if (!f.has("rate_m_s"))
+      f.fail("rate_m_s", "missing: expected the failure displacement rate (m/s)");
+    fm.rate = f.number("rate_m_s", "the failure displacement rate (m/s)");
+    fm.arrest_rate =
+        f.number("arrest_rate_m_s", "the arrest displacement rate (m/s)", fm.rate / 10);
+    if (!(fm.rate > 0.0 && fm.arrest_rate > 0.0 && fm.arrest_rate <= fm.rate))
+      f.fail("rate_m_s", "expected 0 < arrest_rate_m_s <= rate_m_s (m/s)");
+    c->failure = fm;
+  }
+  c->checkpoint_interval =
+      r.number("checkpoint_interval_s", "the interval between checkpoints (s, physical)", 0.0);
+  if (!(c->checkpoint_interval >= 0.0)) r.fail("checkpoint_interval_s", "expected >= 0 (s)");
+  c->runaway_velocity =
+      r.number("runaway_velocity_m_s", "the speed that stops a run as runaway (m/s)", 1e3);
+  if (!(c->runaway_velocity > 0.0)) r.fail("runaway_velocity_m_s", "expected > 0 (m/s)");
   if (r.has("reference")) {
     const JsonReader f = r.object("reference");
     f.only({"type", "profile", "scale_pl_Pa", "scale_u_m", "scale_T_K"});

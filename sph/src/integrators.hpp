@@ -30,7 +30,7 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
 // the double-scale loop (coupling.hpp).
 long prepare_coupled_initial_state(Model& m);
 void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_event,
-                 const ProgressFn& progress, RunResult& res);
+                 const ProgressFn& progress, RunResult& res, const RunOptions& o);
 void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,
                const ProgressFn& progress, RunResult& res);
 

@@ -519,9 +519,16 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     r.fail("mechanical", "expected with \"mechanical\" in physics, and only then");
   if (mechanical) s.mechanical = read_mechanical_scene(r, s, mat_index);
   const bool coupled = mechanical && (s.thermal || hydraulic);
-  if (coupled)
+  if (coupled) {
     s.coupling = read_coupling(r);
-  else if (r.has("coupling"))
+    if (s.coupling->failure) {
+      bool known = false;
+      for (const ProbeSpec& p : s.probes) known = known || p.name == s.coupling->failure->probe;
+      if (!known)
+        r.fail("coupling", "failure.probe: no probe named \"" + s.coupling->failure->probe +
+                               "\" in outputs.probes");
+    }
+  } else if (r.has("coupling"))
     r.fail("coupling", "only for \"mechanical\" with \"thermal\" and/or \"hydraulic\"");
   if (!ov.vtu) s.vtu_interval_s = -1.0;
   return s;

@@ -233,9 +233,11 @@ RunResult run(Model& m, const RunOptions& o) {
 
   m.heat->properties();
   res.energy_initial = total_enthalpy(m);
-  out.profiles(0.0);
-  out.probes(0.0);
-  out.vtu(0.0);
+  if (o.restart.empty()) {  // a restarted run writes from its restart time on
+    out.profiles(0.0);
+    out.probes(0.0);
+    out.vtu(0.0);
+  }
 
   struct Kept {
     std::size_t profile;
@@ -276,13 +278,15 @@ RunResult run(Model& m, const RunOptions& o) {
     if (el < 3.0 || std::chrono::duration<double>(now - last_progress).count() < 2.0) return;
     last_progress = now;
     const double eta = t > 0 ? el * (s.end_s - t) / t : 0.0;
+    const bool hours = s.end_s > 7200.0;  // long runs report simulated hours
     std::fprintf(stderr,
-                 "\rsph %s: t = %.4g / %.4g s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
-                 s.name.c_str(), t, s.end_s, steps, double(steps) * m.P().n_real / el, eta);
+                 "\rsph %s: t = %.4g / %.4g %s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
+                 s.name.c_str(), hours ? t / 3600.0 : t, hours ? s.end_s / 3600.0 : s.end_s,
+                 hours ? "h" : "s", steps, double(steps) * m.P().n_real / el, eta);
   };
 
   if (m.mech) {
-    run_coupled(m, ev.times, on_event, progress, res);
+    run_coupled(m, ev.times, on_event, progress, res, o);
   } else if (s.hydraulic) {
     run_rigid_thm(m, ev.times, on_event, progress, res);
   } else if (s.integrator == "cvode") {

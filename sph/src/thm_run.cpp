@@ -9,7 +9,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
 
+#include "casmf/io/input_error.hpp"
+#include "casmf/sph/checkpoint.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "integrators.hpp"
@@ -93,8 +99,168 @@ void build_coupled(Model& m) {
   m.mech = std::make_unique<Mechanics>(*m.solid);
 }
 
+namespace {
+
+// The loop state that is not in the fields (a checkpoint holds it).
+struct LoopState {
+  double t = 0.0, S = 1.0, next_checkpoint = INFINITY;
+  long steps = 0, mech_steps = 0, rebuilds = 0, quiet = 0;
+  std::array<std::vector<double>, 2> x_geom;  // heat/water positions at the last rebuild
+  std::vector<double> V_geom;                 // and volumes (the pair geometry holds V_j)
+  // failure monitor
+  double u_prev[2] = {0.0, 0.0};
+  double failure_t = NAN, arrest_t = NAN, rate_max = 0.0;
+};
+
+std::string state_dump(const Model& m, std::size_t i) {
+  const Particles<2>& P = m.P();
+  const MechFields& F = m.mech->fields();
+  std::ostringstream o;
+  o.precision(10);
+  o << "particle " << i << " at (" << P.x[0][i] << ", " << P.x[1][i]
+    << ") m: T = " << P.T[i] - kZeroCelsius << " degC";
+  if (m.hydro) o << ", pl = " << m.hydro->pl[i] << " Pa";
+  o << ", v = (" << F.v[0][i] << ", " << F.v[1][i] << ") m/s, u = (" << F.u[0][i] << ", "
+    << F.u[1][i] << ") m, sig* = [";
+  for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << F.state[i].sig[k];
+  o << "] Pa, p0* = " << F.state[i].p0 << " Pa, eq_p = " << F.state[i].eq_p;
+  return o.str();
+}
+
+// NaN or runaway particles stop the run with the first offender's state.
+void check_state(const Model& m, double t, double v_max) {
+  const Particles<2>& P = m.P();
+  const MechFields& F = m.mech->fields();
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    const double v = std::hypot(F.v[0][i], F.v[1][i]);
+    const bool bad = !std::isfinite(P.T[i]) || !std::isfinite(v) ||
+                     !std::isfinite(F.state[i].sig[0] + F.state[i].sig[1]) ||
+                     (m.hydro && !std::isfinite(m.hydro->pl[i]));
+    if (bad || v > v_max)
+      throw std::runtime_error(
+          std::string(bad ? "a non-finite value" : "a runaway particle") +
+          " at t = " + std::to_string(t) + " s: " + state_dump(m, i) +
+          (bad ? "" : " (coupling.runaway_velocity_m_s = " + std::to_string(v_max) + ")"));
+  }
+}
+
+std::size_t probe_particle(const Model& m, const std::string& name) {
+  const Particles<2>& P = m.P();
+  for (const ProbeSpec& p : m.scene.probes) {
+    if (p.name != name) continue;
+    double best = INFINITY;
+    std::size_t bi = 0;
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      const double d = std::hypot(P.x[0][i] - p.at[0], P.x[1][i] - p.at[1]);
+      if (d < best) best = d, bi = i;
+    }
+    return bi;
+  }
+  return 0;
+}
+
+void save_checkpoint(const Model& m, const LoopState& ls, const std::string& path) {
+  const Particles<2>& P = m.P();
+  CheckpointWriter w(nlohmann::json{{"scene", m.scene.name},
+                                    {"scene_file", m.scene.file},
+                                    {"threads", omp_get_max_threads()},
+                                    {"t_s", ls.t},
+                                    {"macro_steps", ls.steps}});
+  w.add("threads", std::int64_t{omp_get_max_threads()});
+  w.add("n_real", std::int64_t(P.n_real));
+  w.add("n_solid", std::int64_t(m.mech->fields().mode.size()));
+  w.add("loop.t", ls.t);
+  w.add("loop.S", ls.S);
+  w.add("loop.next_checkpoint", ls.next_checkpoint);
+  w.add("loop.steps", std::int64_t{ls.steps});
+  w.add("loop.mech_steps", std::int64_t{ls.mech_steps});
+  w.add("loop.rebuilds", std::int64_t{ls.rebuilds});
+  w.add("loop.quiet", std::int64_t{ls.quiet});
+  w.add("loop.x_geom", ls.x_geom[0]);
+  w.add("loop.y_geom", ls.x_geom[1]);
+  w.add("loop.V_geom", ls.V_geom);
+  w.add("loop.u_prev", std::vector<double>{ls.u_prev[0], ls.u_prev[1]});
+  w.add("loop.failure", std::vector<double>{ls.failure_t, ls.arrest_t, ls.rate_max});
+  w.add("heat.x", P.x[0]);
+  w.add("heat.y", P.x[1]);
+  w.add("heat.V", P.V);
+  w.add("heat.T", P.T);
+  if (m.hydro) {
+    const HydraulicKernel& W = *m.hydro;
+    w.add("water.pl", W.pl);
+    w.add("water.pl_prev", W.pl_prev);
+    w.add("water.pl_init", W.pl_init);
+    w.add("water.scalars", std::vector<double>{W.inflow_volume, W.stored_volume, W.mass0});
+    w.add("water.sweeps", std::int64_t{W.sweeps_done});
+  }
+  m.mech->save(w);
+  w.write(path);
+}
+
+LoopState load_checkpoint(Model& m, const std::string& path) {
+  const CheckpointReader r(path);
+  Particles<2>& P = m.P();
+  std::int64_t threads = 0, n_real = 0, n_solid = 0, v = 0;
+  r.get("threads", threads);
+  r.get("n_real", n_real);
+  r.get("n_solid", n_solid);
+  if (std::size_t(n_real) != P.n_real || std::size_t(n_solid) != m.mech->fields().mode.size())
+    throw InputError(
+        path, "n_real",
+        "the checkpoint has " + std::to_string(n_real) + " real and " + std::to_string(n_solid) +
+            " solid particles, the scene " + std::to_string(P.n_real) + " and " +
+            std::to_string(m.mech->fields().mode.size()) + " (a different scene or resolution)");
+  if (threads != omp_get_max_threads())
+    std::fprintf(stderr,
+                 "note: the checkpoint was written with %lld threads, this run has %d: the "
+                 "continuation is not bit for bit the uninterrupted run\n",
+                 static_cast<long long>(threads), omp_get_max_threads());
+  LoopState ls;
+  r.get("loop.t", ls.t);
+  r.get("loop.S", ls.S);
+  r.get("loop.next_checkpoint", ls.next_checkpoint);
+  r.get("loop.steps", v), ls.steps = long(v);
+  r.get("loop.mech_steps", v), ls.mech_steps = long(v);
+  r.get("loop.rebuilds", v), ls.rebuilds = long(v);
+  r.get("loop.quiet", v), ls.quiet = long(v);
+  r.get("loop.x_geom", ls.x_geom[0], P.size());
+  r.get("loop.y_geom", ls.x_geom[1], P.size());
+  r.get("loop.V_geom", ls.V_geom, P.size());
+  std::vector<double> u, f;
+  r.get("loop.u_prev", u, 2);
+  r.get("loop.failure", f, 3);
+  ls.u_prev[0] = u[0], ls.u_prev[1] = u[1];
+  ls.failure_t = f[0], ls.arrest_t = f[1], ls.rate_max = f[2];
+  std::array<std::vector<double>, 2> x;
+  r.get("heat.x", x[0], P.size());
+  r.get("heat.y", x[1], P.size());
+  r.get("heat.V", P.V, P.size());
+  r.get("heat.T", P.T, P.size());
+  if (m.hydro) {
+    HydraulicKernel& W = *m.hydro;
+    r.get("water.pl", W.pl, P.size());
+    r.get("water.pl_prev", W.pl_prev, P.size());
+    r.get("water.pl_init", W.pl_init, P.size());
+    std::vector<double> sc;
+    r.get("water.scalars", sc, 3);
+    W.inflow_volume = sc[0], W.stored_volume = sc[1], W.mass0 = sc[2];
+    r.get("water.sweeps", v), W.sweeps_done = long(v);
+  }
+  m.mech->load(r);
+  // the heat/water geometry as it was last built, then the current positions and volumes
+  const std::vector<double> V = P.V;
+  P.x = ls.x_geom;
+  P.V = ls.V_geom;
+  rebuild_geometry(m);
+  P.x = x;
+  P.V = V;
+  return ls;
+}
+
+}  // namespace
+
 void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_event,
-                 const ProgressFn& progress, RunResult& res) {
+                 const ProgressFn& progress, RunResult& res, const RunOptions& o) {
   Particles<2>& P = m.P();
   const Scene& s = m.scene;
   const CouplingSpec& cs = *s.coupling;
@@ -105,34 +271,45 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   const std::size_t n = P.n_real, Nm = F.mode.size();
   const bool thermal = s.thermal, tpi = W && s.hydraulic->integrator == "tpi";
   const MirrorMap mirrors = mirror_map(P, s.dx);
-  std::vector<double> r, Sr_old, T_old(P.T.begin(), P.T.begin() + n), div(n, 0.0);
+  std::vector<double> r, Sr_old, T_old(n), div(n, 0.0);
   std::vector<std::uint8_t> frozen_old;
-  std::array<std::vector<double>, 2> x_geom = {
-      std::vector<double>(P.x[0].begin(), P.x[0].begin() + n),
-      std::vector<double>(P.x[1].begin(), P.x[1].begin() + n)};
+  std::vector<std::pair<double, double>> S_history;
 
+  LoopState ls;
+  long loading_steps = 0;
+  if (o.restart.empty()) {
+    loading_steps = prepare_coupled_initial_state(m);
+    ls.x_geom = P.x;
+    ls.V_geom = P.V;
+    ls.S = cs.scale_max;
+    ls.next_checkpoint = cs.checkpoint_interval > 0.0 ? cs.checkpoint_interval : INFINITY;
+  } else {
+    ls = load_checkpoint(m, o.restart);
+  }
   H.properties();
   if (W) {
     W->update_state(P.T, H.Sr);
-    W->mass0 = W->water_mass(H.Sr);
+    if (o.restart.empty()) W->mass0 = W->water_mass(H.Sr);
     W->div_vs = div.data();
     for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
     mech.copy_partner_stress();
   }
-  const long loading_steps = prepare_coupled_initial_state(m);
   if (thermal) {
     // particles beyond the real ones (walls, load and driven particles) keep T0
     F.T_n.assign(Nm, kZeroCelsius + s.T0_C);
     F.T_np1 = F.T_n;
   }
-  double t_heat = 0.0, t_water = 0.0, t_mech = 0.0, t_geom = 0.0;
+  const std::size_t fprobe = cs.failure ? probe_particle(m, cs.failure->probe) : 0;
+  if (o.restart.empty() && cs.failure) ls.u_prev[0] = F.u[0][fprobe], ls.u_prev[1] = F.u[1][fprobe];
+  S_history.emplace_back(ls.t, ls.S);
+  double t_heat = 0.0, t_water = 0.0, t_mech = 0.0, t_geom = 0.0, t_ckpt = 0.0;
   double S_min = INFINITY, S_max = 0.0;
-  long mech_steps = 0, rebuilds = 0;
-  double t = 0.0;
   std::size_t k = 0;
+  while (k < times.size() && times[k] <= ls.t * (1.0 + 1e-14)) ++k;  // restart: events passed
+  res.steps = ls.steps;
   while (k < times.size()) {
     const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
-    double dt = std::min(cs.dt_h_max, cs.scale_max * cs.mech_steps * dtm_cfl);
+    double dt = std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
     auto c0 = Clock::now();
     if (thermal) {
       H.rate(r);
@@ -149,8 +326,8 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     if (W && !tpi) dt = std::min(dt, W->explicit_limit(m.h));
     if (W && s.hydraulic->dt_max > 0.0) dt = std::min(dt, s.hydraulic->dt_max);
     bool land = false;
-    if (t + dt >= times[k] - 1e-12 * times[k]) {
-      dt = times[k] - t;
+    if (ls.t + dt >= times[k] - 1e-12 * times[k]) {
+      dt = times[k] - ls.t;
       land = true;
     }
     // heat: explicit Euler in the apparent-capacity form
@@ -188,7 +365,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
       }
       mech.step(dtm);
     }
-    mech_steps += nsub;
+    ls.mech_steps += nsub;
     t_mech += seconds_since(c0);
     // pore water with the solid's volume change over the macro step (physical clock)
     c0 = Clock::now();
@@ -198,7 +375,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
         W->tpi_step(dt);
       else
         W->explicit_step(dt);
-      if (s.hydraulic->shepard_every > 0 && (res.steps + 1) % s.hydraulic->shepard_every == 0)
+      if (s.hydraulic->shepard_every > 0 && (ls.steps + 1) % s.hydraulic->shepard_every == 0)
         W->shepard();
       for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
       mech.copy_partner_stress();
@@ -210,40 +387,92 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     sync_positions(m, mirrors);
     double moved2 = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double ex = P.x[0][i] - x_geom[0][i], ey = P.x[1][i] - x_geom[1][i];
+      const double ex = P.x[0][i] - ls.x_geom[0][i], ey = P.x[1][i] - ls.x_geom[1][i];
       moved2 = std::max(moved2, ex * ex + ey * ey);
     }
     if (moved2 > std::pow(cs.geometry_refresh_over_dx * s.dx, 2)) {
       rebuild_geometry(m);
-      for (int c = 0; c < 2; ++c) std::copy(P.x[c].begin(), P.x[c].begin() + n, x_geom[c].begin());
-      ++rebuilds;
+      ls.x_geom = P.x;
+      ls.V_geom = P.V;
+      ++ls.rebuilds;
     }
     t_geom += seconds_since(c0);
-    ++res.steps;
-    t = land ? times[k] : t + dt;
-    fire_events(t, res.steps, times, k, on_event, progress);
+    ++ls.steps;
+    res.steps = ls.steps;
+    ls.t = land ? times[k] : ls.t + dt;
+    check_state(m, ls.t, cs.runaway_velocity);
+    // the time scaling follows the kinetic energy of the mechanics
+    if (cs.adaptive.v_rms > 0.0) {
+      double e2 = 0.0, mass = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        e2 += F.m[i] * (F.v[0][i] * F.v[0][i] + F.v[1][i] * F.v[1][i]);
+        mass += F.m[i];
+      }
+      const double v_rms = std::sqrt(e2 / mass);
+      const double S_old = ls.S;
+      if (v_rms > cs.adaptive.v_rms) {
+        ls.S = std::max(cs.scale_min, 0.5 * ls.S);
+        ls.quiet = 0;
+      } else if (v_rms < 0.25 * cs.adaptive.v_rms && ++ls.quiet >= cs.adaptive.quiet_steps) {
+        ls.S = std::min(cs.scale_max, cs.adaptive.grow * ls.S);
+        ls.quiet = 0;
+      }
+      if (ls.S != S_old) S_history.emplace_back(ls.t, ls.S);
+    }
+    // failure and arrest from the probe's displacement rate on the physical clock
+    if (cs.failure) {
+      const double du = std::hypot(F.u[0][fprobe] - ls.u_prev[0], F.u[1][fprobe] - ls.u_prev[1]);
+      const double rate = du / dt;
+      ls.u_prev[0] = F.u[0][fprobe], ls.u_prev[1] = F.u[1][fprobe];
+      ls.rate_max = std::max(ls.rate_max, rate);
+      if (std::isnan(ls.failure_t) && rate > cs.failure->rate) ls.failure_t = ls.t;
+      if (!std::isnan(ls.failure_t) && std::isnan(ls.arrest_t) && rate < cs.failure->arrest_rate)
+        ls.arrest_t = ls.t;
+    }
+    if (!o.out_dir.empty() && ls.t >= ls.next_checkpoint * (1.0 - 1e-12)) {
+      c0 = Clock::now();
+      const std::filesystem::path dir = std::filesystem::path(o.out_dir) / "checkpoints";
+      std::filesystem::create_directories(dir);
+      while (ls.next_checkpoint <= ls.t * (1.0 + 1e-12))
+        ls.next_checkpoint += cs.checkpoint_interval;
+      save_checkpoint(m, ls, (dir / checkpoint_name(ls.t)).string());
+      t_ckpt += seconds_since(c0);
+    }
+    fire_events(ls.t, res.steps, times, k, on_event, progress);
   }
-  res.sim_time = t;
+  res.sim_time = ls.t;
   if (W) W->wall_s += t_water;
   const MechTimers& mt = mech.timers();
+  nlohmann::json hist = nlohmann::json::array();
+  for (const auto& [t, S] : S_history) hist.push_back({{"t_s", t}, {"S", S}});
+  auto num = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
   res.coupled = {{"macro_steps", res.steps},
                  {"gravity_loading_steps", loading_steps},
-                 {"mechanical_steps", mech_steps},
-                 {"time_scaling", {{"min", S_min}, {"max", S_max}}},
+                 {"restarted_from", o.restart},
+                 {"mechanical_steps", ls.mech_steps},
+                 {"time_scaling", {{"min", S_min}, {"max", S_max}, {"history", hist}}},
                  {"dt_m_cfl_s", mech.stable_dt()},
-                 {"geometry_rebuilds", rebuilds},
+                 {"geometry_rebuilds", ls.rebuilds},
                  {"particles", {{"real", n}, {"solid_total", Nm}}},
                  {"time_s",
                   {{"heat", t_heat},
                    {"water", t_water},
                    {"mechanics", t_mech},
                    {"geometry", t_geom},
+                   {"checkpoints", t_ckpt},
                    {"mechanics_split",
                     {{"neighbours", mt.neighbours},
                      {"velocity_gradient", mt.gradient},
                      {"constitutive", mt.constitutive},
                      {"momentum", mt.momentum},
                      {"update", mt.update}}}}}};
+  if (cs.failure)
+    res.coupled["failure"] = {{"probe", cs.failure->probe},
+                              {"rate_m_s", cs.failure->rate},
+                              {"arrest_rate_m_s", cs.failure->arrest_rate},
+                              {"failure_time_s", num(ls.failure_t)},
+                              {"arrest_time_s", num(ls.arrest_t)},
+                              {"max_rate_m_s", ls.rate_max}};
 }
 
 }  // namespace casmf::sph

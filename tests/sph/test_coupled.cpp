@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include "casmf/io/input_error.hpp"
@@ -138,4 +140,55 @@ TEST(CoupledScene, BadKeysAreNamed) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("coupling"), std::string::npos);
   }
+}
+
+TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
+  json j = column_at(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02, 0.04}, 5.243);
+  const double t_end = j["time"]["end_s"].get<double>();
+  j["coupling"]["checkpoint_interval_s"] = 0.5 * t_end;
+  j["coupling"]["adaptive_scaling"] = {{"v_rms_m_s", 1e-9}, {"quiet_steps", 3}};
+  j["coupling"]["time_scaling_max"] = 2.0;
+  const std::string base = ::testing::TempDir() + "casmf_restart";
+  std::filesystem::remove_all(base);
+  const Scene s = scene_from_json(j, data("scenes/thermoelastic_consolidation.json"), {});
+  auto fields = [](const Model& m) {
+    std::vector<double> v = m.hydro->pl;
+    for (double x : m.mech->fields().u[1]) v.push_back(x);
+    for (const auto& st : m.mech->fields().state) v.push_back(st.sig[1]);
+    for (double x : m.P().T) v.push_back(x);
+    return v;
+  };
+  auto a = build_model(s);
+  RunOptions o;
+  o.progress = false;
+  o.out_dir = base + "/a";
+  const RunResult ra = run(*a, o);
+  std::vector<std::filesystem::path> ckpts;
+  for (const auto& e : std::filesystem::directory_iterator(base + "/a/checkpoints"))
+    ckpts.push_back(e.path());
+  std::sort(ckpts.begin(), ckpts.end());
+  ASSERT_GE(ckpts.size(), 1u);
+  auto b = build_model(s);
+  o.out_dir = base + "/b";
+  o.restart = ckpts.front().string();
+  const RunResult rb = run(*b, o);
+  EXPECT_EQ(ra.steps, rb.steps);
+  const std::vector<double> fa = fields(*a), fb = fields(*b);
+  ASSERT_EQ(fa.size(), fb.size());
+  std::size_t differ = 0, first = fa.size();
+  for (std::size_t i = 0; i < fa.size(); ++i)
+    if (fa[i] != fb[i]) ++differ, first = std::min(first, i);
+  EXPECT_EQ(differ, 0u) << "first at " << first << " of " << fa.size() << ": "
+                        << (first < fa.size() ? fa[first] - fb[first] : 0.0);
+  // the automatic time scaling grew before the checkpoint and carries across it
+  EXPECT_GT(ra.summary["coupled"]["time_scaling"]["max"].get<double>(), 1.0);
+  // a corrupted checkpoint is refused with its name
+  {
+    std::fstream f(ckpts.front(), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x7f');
+  }
+  auto c = build_model(s);
+  o.out_dir = base + "/c";
+  EXPECT_THROW(run(*c, o), InputError);
 }

@@ -24,12 +24,33 @@ struct ConsolidationReferenceSpec {
   double scale_T_K = 1.0;    // default: the temperature step
 };
 
+// Automatic time scaling (design page section 5): S is halved (down to time_scaling_min) after
+// a macro step whose rms particle velocity of the mechanics exceeds v_rms, and grown by `grow`
+// (up to time_scaling_max) after quiet_steps macro steps below v_rms / 4.
+struct AdaptiveScaling {
+  double v_rms = 0.0;  // m/s (mechanics clock); 0: off (S = time_scaling_max throughout)
+  double grow = 1.5;
+  int quiet_steps = 20;
+};
+
+// Failure and arrest times from the displacement rate |du|/dt_h (physical clock) of a probe.
+struct FailureMonitor {
+  std::string probe;         // a name from outputs.probes
+  double rate = 0.0;         // m/s: failure when exceeded
+  double arrest_rate = 0.0;  // m/s: arrest when the rate falls below it after failure
+};
+
 struct CouplingSpec {
   double dt_h_max = INFINITY;  // s, cap on the macro step
   int mech_steps = 1;          // N_m, mechanical steps per macro step
   double dt_m = 0.0;           // s; 0: the solid CFL step
   double scale_max = 1.0;      // largest time scaling S (1: the mechanics runs in real time)
   double geometry_refresh_over_dx = 0.1;  // heat/water neighbours rebuilt after this motion
+  double scale_min = 1.0;                 // floor of the automatic reduction
+  AdaptiveScaling adaptive;
+  std::optional<FailureMonitor> failure;
+  double checkpoint_interval = 0.0;  // s (physical); 0: no checkpoints
+  double runaway_velocity = 1e3;     // m/s: a faster particle stops the run
   std::optional<ConsolidationReferenceSpec> reference;
 };
 

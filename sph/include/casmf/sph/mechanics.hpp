@@ -28,6 +28,8 @@
 namespace casmf::sph {
 
 struct Model;
+class CheckpointWriter;
+class CheckpointReader;
 
 // ---- scene keys (the "mechanical" object) ----
 
@@ -153,6 +155,10 @@ class Mechanics {
   // Walls take the stress, pl, Sr and density of their partners (call after writing pl or the
   // stresses from outside).
   void copy_partner_stress();
+  // Everything a step needs (mechanics_checkpoint.cpp); load rebuilds the neighbour list from
+  // the positions it was built at, so a restarted run repeats the uninterrupted one bit for bit.
+  void save(CheckpointWriter& w) const;
+  void load(const CheckpointReader& r);
 
  private:
   void velocity_gradient_and_stress(double dt);

@@ -60,6 +60,7 @@ struct RunOptions {
   bool progress = true;           // progress line on stderr for long runs
   std::vector<std::string> argv;  // for provenance
   bool figures = false;           // profiles.png by sph/scripts/plot_profiles.py
+  std::string restart;            // coupled scenes: continue from this checkpoint
 };
 
 struct ProfileError {
