@@ -100,25 +100,47 @@ double ConsolidationComparison::ref_T(double y, double t) const {
   return thermo_ ? T0_C_ + thermo_->theta(y - y0_, t) : T0_C_;
 }
 
-void ConsolidationComparison::record(const Model& m, double t) {
-  if (!active_ || t <= 0.0) return;
+void ConsolidationComparison::sample(const Model& m, double t, double x, double y,
+                                     Row& r) const {
   const Particles<2>& P = m.P();
   const MechFields& F = m.mech->fields();
   std::vector<double> uy(P.size(), 0.0), T(P.size());
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const std::int64_t j = i < P.n_real                ? std::int64_t(i)
+    const std::int64_t j = i < P.n_real ? std::int64_t(i)
                            : P.kind[i] == Kind::mirror ? P.source[i]
                                                        : -1;
     if (j >= 0) uy[i] = F.u[1][std::size_t(j)];
     T[i] = P.T[i] - kZeroCelsius;
   }
+  r = {t,
+       y,
+       interpolate(m, m.hydro->pl, x, y),
+       ref_pl(y, t),
+       interpolate(m, uy, x, y),
+       ref_uy(y, t),
+       interpolate(m, T, x, y),
+       ref_T(y, t)};
+}
+
+void ConsolidationComparison::record(const Model& m, double t) {
+  if (!active_ || t <= 0.0) return;
   const ProfileSpec& ps = m.scene.profiles[profile_index_];
   for (int k = 0; k < ps.points; ++k) {
     const double f = ps.points > 1 ? double(k) / (ps.points - 1) : 0.0;
-    const double x = ps.from[0] + f * (ps.to[0] - ps.from[0]);
-    const double y = ps.from[1] + f * (ps.to[1] - ps.from[1]);
-    rows_.push_back({t, y, interpolate(m, m.hydro->pl, x, y), ref_pl(y, t),
-                     interpolate(m, uy, x, y), ref_uy(y, t), interpolate(m, T, x, y), ref_T(y, t)});
+    Row r;
+    sample(m, t, ps.from[0] + f * (ps.to[0] - ps.from[0]), ps.from[1] + f * (ps.to[1] - ps.from[1]),
+           r);
+    rows_.push_back(r);
+  }
+}
+
+void ConsolidationComparison::record_probes(const Model& m, double t) {
+  if (!active_) return;
+  for (const ProbeSpec& p : m.scene.probes) {
+    Row r;
+    sample(m, t, p.at[0], p.at[1], r);
+    if (t <= 0.0) r.pl_ref = r.pl;  // the closed form's t = 0+ is the drained state at the top
+    probe_rows_.emplace_back(p.name, r);
   }
 }
 
@@ -160,9 +182,12 @@ std::string ConsolidationComparison::csv() const {
   std::ostringstream o;
   o.precision(10);
   o << "profile,time_s,y_m,pl_Pa,pl_ref_Pa,uy_m,uy_ref_m,T_C,T_ref_C\n";
-  for (const Row& r : rows_)
-    o << profile_ << "," << r.t << "," << r.y << "," << r.pl << "," << r.pl_ref << "," << r.uy
-      << "," << r.uy_ref << "," << r.T << "," << r.T_ref << "\n";
+  auto row = [&](const std::string& name, const Row& r) {
+    o << name << "," << r.t << "," << r.y << "," << r.pl << "," << r.pl_ref << "," << r.uy << ","
+      << r.uy_ref << "," << r.T << "," << r.T_ref << "\n";
+  };
+  for (const Row& r : rows_) row(profile_, r);
+  for (const auto& [name, r] : probe_rows_) row("probe:" + name, r);
   return o.str();
 }
 

@@ -17,7 +17,8 @@ class ConsolidationComparison {
   // Reads the closed form's parameters from the scene; inactive without coupling.reference.
   explicit ConsolidationComparison(const Model& m);
   bool active() const { return active_; }
-  void record(const Model& m, double t);
+  void record(const Model& m, double t);         // the profile, at an output time
+  void record_probes(const Model& m, double t);  // every probe point, at a probe time
   nlohmann::json finish() const;  // errors per output time over the scales, and their maxima
   std::string csv() const;        // profile,time_s,y_m,pl_Pa,pl_ref_Pa,uy_m,uy_ref_m,T_C,T_ref_C
 
@@ -35,7 +36,9 @@ class ConsolidationComparison {
   struct Row {
     double t, y, pl, pl_ref, uy, uy_ref, T, T_ref;
   };
+  void sample(const Model& m, double t, double x, double y, Row& r) const;
   std::vector<Row> rows_;
+  std::vector<std::pair<std::string, Row>> probe_rows_;
 };
 
 }  // namespace casmf::sph

@@ -233,11 +233,6 @@ RunResult run(Model& m, const RunOptions& o) {
 
   m.heat->properties();
   res.energy_initial = total_enthalpy(m);
-  if (o.restart.empty()) {  // a restarted run writes from its restart time on
-    out.profiles(0.0);
-    out.probes(0.0);
-    out.vtu(0.0);
-  }
 
   struct Kept {
     std::size_t profile;
@@ -247,6 +242,12 @@ RunResult run(Model& m, const RunOptions& o) {
   std::vector<Kept> kept;
   HydraulicComparison hcmp;
   ConsolidationComparison ccmp(m);
+  if (o.restart.empty()) {  // a restarted run writes from its restart time on
+    out.profiles(0.0);
+    out.probes(0.0);
+    out.vtu(0.0);
+    ccmp.record_probes(m, 0.0);
+  }
   const auto t0 = Clock::now();
   auto last_progress = t0;
   auto on_event = [&](std::size_t k, double t) {
@@ -268,7 +269,10 @@ RunResult run(Model& m, const RunOptions& o) {
         kept.push_back({p, t, std::move(T)});
       }
     }
-    if (f & 2) out.probes(t);
+    if (f & 2) {
+      out.probes(t);
+      ccmp.record_probes(m, t);
+    }
     if (f & 5) out.vtu(t);
   };
   auto progress = [&](double t, long steps) {
@@ -412,6 +416,10 @@ RunResult run(Model& m, const RunOptions& o) {
                                 dir.string() + " > /dev/null 2>&1";
         if (std::system(cmd.c_str()) != 0)
           std::fprintf(stderr, "note: plot_profiles.py failed (matplotlib?); no figures written\n");
+        const std::string cc = py + " " + CASMF_SPH_SCRIPTS_DIR + "/plot_consolidation.py " +
+                               dir.string() + " > /dev/null 2>&1";
+        if (ccmp.active() && std::system(cc.c_str()) != 0)
+          std::fprintf(stderr, "note: plot_consolidation.py failed; no consolidation.png\n");
       }
     }
   }
