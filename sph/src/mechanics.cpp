@@ -208,6 +208,7 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
       M = std::max(r.tangent(0, 0), r.tangent(1, 1));
     }
     c_max_ = std::max(c_max_, std::sqrt(M / F_.rho[i]));
+    rho_min_ = std::min(rho_min_, F_.rho[i]);
   }
   eta_ = spec_.eta_damping;
   skin_ = spec_.skin_over_dx > 0.0 ? spec_.skin_over_dx * dx : 0.0;
@@ -230,7 +231,7 @@ void Mechanics::rebuild() {
 }
 
 double Mechanics::stable_dt() const {
-  return spec_.cfl * m_.h / c_max_;
+  return spec_.cfl * m_.h / std::sqrt(c_max_ * c_max_ + Kw_ / rho_min_);
 }
 
 double Mechanics::p_star(std::size_t i) const {

@@ -97,6 +97,13 @@ void build_coupled(Model& m) {
   Q.n_real = P.n_real;
   m.solid = std::move(s);
   m.mech = std::make_unique<Mechanics>(*m.solid);
+  const Scene& sc = m.scene;
+  if (sc.hydraulic && sc.hydraulic->integrator == "explicit" && sc.hydraulic->Kl > 0.0) {
+    double n_min = 1.0;
+    for (const HeatMaterial& hm : sc.materials)
+      if (hm.porosity > 0.0) n_min = std::min(n_min, hm.porosity);
+    m.mech->set_pore_modulus(sc.hydraulic->Kl / n_min);
+  }
 }
 
 namespace {
@@ -277,22 +284,31 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
 
   LoopState ls;
   long loading_steps = 0;
+  if (!o.restart.empty()) ls = load_checkpoint(m, o.restart);
+  H.properties();
+  if (W) {
+    W->update_state(P.T, H.Sr);
+    W->div_vs = div.data();
+    for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
+    mech.copy_partner_stress();
+  }
   if (o.restart.empty()) {
+    // the stage before t = 0 carries the initial pore pressure; the heat/water set then
+    // follows the settled positions
     loading_steps = prepare_coupled_initial_state(m);
+    // the stage's compaction is not a source of the pore water at t = 0
+    std::fill(F.ev_acc.begin(), F.ev_acc.end(), 0.0);
+    if (loading_steps > 0) {
+      sync_positions(m, mirrors);
+      rebuild_geometry(m);
+      H.properties();
+      if (W) W->update_state(P.T, H.Sr);
+    }
+    if (W) W->mass0 = W->water_mass(H.Sr);
     ls.x_geom = P.x;
     ls.V_geom = P.V;
     ls.S = cs.scale_max;
     ls.next_checkpoint = cs.checkpoint_interval > 0.0 ? cs.checkpoint_interval : INFINITY;
-  } else {
-    ls = load_checkpoint(m, o.restart);
-  }
-  H.properties();
-  if (W) {
-    W->update_state(P.T, H.Sr);
-    if (o.restart.empty()) W->mass0 = W->water_mass(H.Sr);
-    W->div_vs = div.data();
-    for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
-    mech.copy_partner_stress();
   }
   if (thermal) {
     // particles beyond the real ones (walls, load and driven particles) keep T0

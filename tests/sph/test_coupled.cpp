@@ -192,3 +192,55 @@ TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
   o.out_dir = base + "/c";
   EXPECT_THROW(run(*c, o), InputError);
 }
+
+// A saturated elastic column under gravity with a hydrostatic pore pressure (water table at the
+// drained top, impermeable bottom): after the gravity-loading stage it stays at rest and the
+// pore pressure stays hydrostatic.
+TEST(CoupledColumn, HydrostaticColumnStaysAtRest) {
+  const double L = 3.0, dx = 0.1, gw = 1000.0 * 9.81;
+  const json j = {
+      {"dx_m", dx},
+      {"physics", {"hydraulic", "mechanical"}},
+      {"materials", {{"soil", {{"rho_c_J_m3K", 1e6}, {"lambda_W_mK", 1.0}, {"porosity", 0.3}}}}},
+      {"bodies", {{{"name", "col"}, {"rectangle_m", {0.0, 0.0, 0.6, L}}, {"material", "soil"}}}},
+      {"boundaries",
+       {{{"name", "top"}, {"side", "y_max"}, {"condition", "zero_flux"}},
+        {{"name", "bottom"}, {"side", "y_min"}, {"condition", "zero_flux"}},
+        {{"name", "left"}, {"side", "x_min"}, {"condition", "zero_flux"}},
+        {{"name", "right"}, {"side", "x_max"}, {"condition", "zero_flux"}}}},
+      {"hydraulic",
+       {{"integrator", "explicit"},
+        {"Kl_Pa", 1e8},
+        {"negative_pressure_stabilisation", false},
+        {"materials", {{"soil", {{"k_m_s", 1e-5}}}}},
+        {"boundaries",
+         {{{"boundary", "top"}, {"type", "drained"}, {"pl_Pa", 0.0}},
+          {{"boundary", "bottom"}, {"type", "impermeable"}}}},
+        {"initial", {{"water_table_m", L}}}}},
+      {"mechanical",
+       {{"materials",
+         {{"soil", {{"model", "elastic"}, {"E_Pa", 2e7}, {"nu", 0.3}, {"rho_kg_m3", 2000.0}}}}},
+        {"gravity_m_s2", {0.0, -9.81}},
+        {"damping", {{"eta", 0.01}}},
+        {"gravity_loading", {{"eta", 0.1}, {"ke_tolerance", 1e-6}}},
+        {"walls",
+         {{{"body", "col"}, {"side", "x_min"}, {"type", "free_slip"}},
+          {{"body", "col"}, {"side", "x_max"}, {"type", "free_slip"}},
+          {{"body", "col"}, {"side", "y_min"}, {"type", "no_slip"}}}}}},
+      {"initial", {{"T_C", 10.0}}},
+      {"time", {{"end_s", 1.0}, {"output_times_s", {1.0}}, {"vtu_interval_s", 0.0}}}};
+  auto m = build_model(scene_from_json(j, data("scenes/hydrostatic_column.json"), {}));
+  RunOptions o;
+  o.progress = false;
+  const RunResult r = run(*m, o);
+  EXPECT_GT(r.summary["coupled"]["gravity_loading_steps"].get<long>(), 10);
+  const auto& P = m->P();
+  const MechFields& F = m->mech->fields();
+  double v_max = 0.0, e_pl = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    v_max = std::max(v_max, std::hypot(F.v[0][i], F.v[1][i]));
+    e_pl = std::max(e_pl, std::abs(m->hydro->pl[i] - gw * (L - P.x[1][i])));
+  }
+  EXPECT_LT(v_max, 1e-4);            // m/s, against a free-fall speed of ~3 m/s over the column
+  EXPECT_LT(e_pl / (gw * L), 0.01);  // hydrostatic within 1 %
+}

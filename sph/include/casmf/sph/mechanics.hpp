@@ -139,8 +139,11 @@ class Mechanics {
  public:
   // Adds the wall and driven particles to m's particles and allocates the fields.
   explicit Mechanics(Model& m);
-  double stable_dt() const;  // C_CFL h / c_max
-  void step(double dt);      // one leap-frog step
+  double stable_dt() const;  // C_CFL h / c with c^2 = c_max^2 + K_w / rho_min
+  // Explicit compressible pore water stiffens the fast (undrained) waves: the P-wave modulus
+  // gains K_w = Kl / n (Biot, incompressible grains), set by the coupled loop.
+  void set_pore_modulus(double Kw) { Kw_ = Kw; }
+  void step(double dt);  // one leap-frog step
   const MechFields& fields() const { return F_; }
   MechFields& fields() { return F_; }
   const MechTimers& timers() const { return T_; }
@@ -174,6 +177,7 @@ class Mechanics {
   long step_ = 0;
   bool first_ = true;
   double eta_ = 0.0;  // damping in force
+  double Kw_ = 0.0, rho_min_ = INFINITY;
 };
 
 struct MechRunResult {
