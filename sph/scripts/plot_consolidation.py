@@ -20,7 +20,8 @@ def main(d):
     ref = s["consolidation_reference"]
     cv = ref["c_v_m2_s"]
     rows = list(csv.DictReader(open(os.path.join(d, "consolidation_reference.csv"))))
-    L = max(float(r["y_m"]) for r in rows if not r["profile"].startswith("probe:")) + 0.5 * s["dx_m"]
+    e0 = ref["errors"][0]
+    L = (cv * e0["time_s"] / e0["Tv"]) ** 0.5  # the column height of the closed form
     probes = sorted({r["profile"] for r in rows if r["profile"].startswith("probe:")})
     thermal = "max_e_T" in ref
     fig, ax = plt.subplots(2, 3, figsize=(14, 8))
