@@ -1,0 +1,188 @@
+// casmf bench thm [--out DIR] [--quick] [--steps N]: particle-steps per second of the full
+// coupled thermo-hydro-mechanical step with CASM-F (heat by explicit Euler with latent heat,
+// pore water by TPI, one CASM-F mechanical step per macro step in real time) on a square block
+// of frozen clay (data/params/table5_clay.json) at 100 x 100 and 316 x 316 particles, dx 0.1 m,
+// on 1 and 2 threads, with the time split among heat, water, mechanics (and its own split) and
+// the heat/water geometry. The block starts at -5 degC with its top tenth at +5 degC and the
+// top face held at +5 degC, so thawed and frozen particles (and the front between them) are both
+// in the step. Writes thm_rates.csv and summary.json into DIR.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "casmf/io/output.hpp"
+#include "casmf/relations/suction.hpp"
+#include "casmf/sph/coupling.hpp"
+#include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/simulation.hpp"
+#include "cli.hpp"
+
+namespace casmf::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+// The n x n block of frozen clay, walls on the bottom (no-slip) and sides (free-slip), gravity,
+// drained top, hydrostatic water to the top.
+json thm_block(int n, double end_s) {
+  const double dx = 0.1, L = n * dx;
+  const std::string mat = data_dir() + "/params/table5_clay.json";
+  return {
+      {"name", "bench_thm"},
+      {"dimension", 2},
+      {"dx_m", dx},
+      {"physics", {"thermal", "hydraulic", "mechanical"}},
+      {"materials", {{"clay", {{"file", mat}, {"porosity", 0.4}}}}},
+      {"bodies", {{{"name", "block"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "clay"}}}},
+      {"boundaries",
+       {{{"name", "top"}, {"side", "y_max"}, {"condition", "temperature"}, {"T_C", 5.0}},
+        {{"name", "bottom"}, {"side", "y_min"}, {"condition", "zero_flux"}},
+        {{"name", "left"}, {"side", "x_min"}, {"condition", "zero_flux"}},
+        {{"name", "right"}, {"side", "x_max"}, {"condition", "zero_flux"}}}},
+      {"initial",
+       {{"T_C", -5.0},
+        {"regions", {{{"box_m", {-1.0, 0.9 * L, L + 1.0, L + 1.0}}, {"T_C", 5.0}}}}}},
+      {"hydraulic",
+       {{"integrator", "tpi"},
+        {"alpha", 0.5},
+        {"sweeps", 1},
+        {"materials", {{"clay", {{"k_m_s", 1e-8}, {"k_frozen_m_s", 1e-12}}}}},
+        {"boundaries",
+         {{{"boundary", "top"}, {"type", "drained"}, {"pl_Pa", 0.0}},
+          {{"boundary", "bottom"}, {"type", "impermeable"}}}},
+        {"initial", {{"water_table_m", L}}}}},
+      {"mechanical",
+       {{"materials", {{"clay", {{"model", "casm-f"}, {"file", mat}}}}},
+        {"initial", {{"block", {{"p_star_Pa", 50e3}}}}},
+        {"gravity_m_s2", {0.0, -9.81}},
+        {"damping", {{"eta", 0.01}}},
+        {"walls",
+         {{{"body", "block"}, {"side", "x_min"}, {"type", "free_slip"}},
+          {{"body", "block"}, {"side", "x_max"}, {"type", "free_slip"}},
+          {{"body", "block"}, {"side", "y_min"}, {"type", "no_slip"}}}}}},
+      {"coupling", {{"mechanical_steps", 1}, {"time_scaling_max", 1.0}}},
+      {"time", {{"end_s", end_s}, {"vtu_interval_s", 0.0}}}};
+}
+
+struct Rate {
+  int n = 0, threads = 0;
+  std::size_t particles = 0, solid = 0, thawed = 0;
+  long macro = 0, mech = 0;
+  double loop = 0, wall = 0, rate = 0;
+  double heat = 0, water = 0, mechanics = 0, geometry = 0;
+  double m_nbr = 0, m_grad = 0, m_const = 0, m_mom = 0, m_upd = 0;
+};
+
+Rate measure(int n, int threads, long steps) {
+  omp_set_num_threads(threads);
+  const std::string file = data_dir() + "/scenes/bench_thm.json";  // names only: not read
+  sph::SceneOverrides o;
+  o.vtu = false;
+  // the macro step is the smaller of the solid CFL step and the heat limit: size the end time
+  // from a first build so that the run takes about `steps` macro steps
+  double dt = 0.0;
+  {
+    auto m0 = sph::build_model(sph::scene_from_json(thm_block(n, 1.0), file, o));
+    dt = std::min(m0->mech->stable_dt(), sph::step_limits(*m0).dt);
+  }
+  auto m = sph::build_model(sph::scene_from_json(thm_block(n, steps * dt), file, o));
+  sph::RunOptions ro;
+  ro.progress = false;
+  const sph::RunResult r = sph::run(*m, ro);
+  const json& c = r.coupled;
+  const json& ts = c.at("time_s");
+  const json& ms = ts.at("mechanics_split");
+  Rate w;
+  w.n = n;
+  w.threads = threads;
+  w.particles = m->P().n_real;
+  w.solid = c.at("particles").at("solid_total").get<std::size_t>();
+  for (std::size_t i = 0; i < w.particles; ++i)
+    if (m->P().T[i] > casmf::kZeroCelsius) ++w.thawed;
+  w.macro = c.at("macro_steps").get<long>();
+  w.mech = c.at("mechanical_steps").get<long>();
+  w.heat = ts.at("heat").get<double>();
+  w.water = ts.at("water").get<double>();
+  w.mechanics = ts.at("mechanics").get<double>();
+  w.geometry = ts.at("geometry").get<double>();
+  w.m_nbr = ms.at("neighbours").get<double>();
+  w.m_grad = ms.at("velocity_gradient").get<double>();
+  w.m_const = ms.at("constitutive").get<double>();
+  w.m_mom = ms.at("momentum").get<double>();
+  w.m_upd = ms.at("update").get<double>();
+  w.loop = w.heat + w.water + w.mechanics + w.geometry;
+  w.wall = r.wall_s;
+  w.rate = w.loop > 0 ? double(w.macro) * double(w.particles) / w.loop : 0.0;
+  return w;
+}
+
+int bench_thm(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "steps"}, {"quick"});
+  const std::string out = a.option("out", "out/bench/thm");
+  const bool quick = a.flag("quick");
+  make_output_dir(out);
+  Provenance prov("bench thm", argv_strings(argv));
+  prov.add_input(data_dir() + "/params/table5_clay.json");
+  const int max_threads = omp_get_max_threads();
+  std::vector<int> sizes = {100};
+  if (!quick) sizes.push_back(316);
+  std::vector<Rate> rows;
+  for (int n : sizes)
+    for (int t : {1, 2}) {
+      const long steps = a.options.count("steps") ? std::stol(a.options.at("steps"))
+                         : n > 100                ? 30
+                                                  : 200;
+      rows.push_back(measure(n, t, steps));
+      const Rate& w = rows.back();
+      std::printf(
+          "thm: %6zu particles (%zu solid, %zu thawed at the end), %d thread(s): %ld macro "
+          "steps (%ld mechanical), %.2f s in the loop (%.2f s wall): %.3g particle-steps/s\n",
+          w.particles, w.solid, w.thawed, t, w.macro, w.mech, w.loop, w.wall, w.rate);
+      std::fflush(stdout);
+    }
+  omp_set_num_threads(max_threads);
+
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "particles,solid_particles,threads,macro_steps,mechanical_steps,loop_s,wall_s,"
+         "particle_steps_per_s,heat_s,water_s,mechanics_s,geometry_s,mech_neighbours_s,"
+         "mech_velocity_gradient_s,mech_constitutive_s,mech_momentum_s,mech_update_s\n";
+  for (const Rate& w : rows)
+    csv << w.particles << "," << w.solid << "," << w.threads << "," << w.macro << "," << w.mech
+        << "," << w.loop << "," << w.wall << "," << w.rate << "," << w.heat << "," << w.water << ","
+        << w.mechanics << "," << w.geometry << "," << w.m_nbr << "," << w.m_grad << "," << w.m_const
+        << "," << w.m_mom << "," << w.m_upd << "\n";
+  const std::string path = (fs::path(out) / "thm_rates.csv").string();
+  write_file_atomic(path, csv.str());
+  json s;
+  s["scene"] = thm_block(100, 0.0);
+  s["rate"] = "macro steps x real particles / (heat + water + mechanics + geometry seconds)";
+  s["provenance"] = prov.finish();
+  write_file_atomic((fs::path(out) / "summary.json").string(), s.dump(2) + "\n");
+
+  std::printf("\n%8s %3s %6s %10s %6s %6s %6s %6s | %6s %6s %6s %6s %6s (%% of the loop)\n",
+              "particles", "thr", "steps", "pst/s", "heat", "water", "mech", "geom", "nbr", "grad",
+              "const", "mom", "upd");
+  for (const Rate& w : rows) {
+    auto pc = [&](double v) { return w.loop > 0 ? 100.0 * v / w.loop : 0.0; };
+    std::printf("%8zu %3d %6ld %10.3g %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %6.1f %6.1f %6.1f\n",
+                w.particles, w.threads, w.macro, w.rate, pc(w.heat), pc(w.water), pc(w.mechanics),
+                pc(w.geometry), pc(w.m_nbr), pc(w.m_grad), pc(w.m_const), pc(w.m_mom), pc(w.m_upd));
+  }
+  std::printf("written %s\n", path.c_str());
+  return 0;
+}
+
+const BenchRegistrar thm_bench({"thm", "bench thm [--out DIR] [--quick] [--steps N]",
+                                "particle-steps per second of the coupled THM step with CASM-F",
+                                bench_thm});
+
+}  // namespace
+}  // namespace casmf::cli
