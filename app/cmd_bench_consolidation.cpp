@@ -76,6 +76,7 @@ struct Row {
   long macro = 0, mech = 0;
   double S_max = 0.0, wall = 0.0;
   double e_pl = 0.0, e_uy = 0.0, e_T = NAN;
+  std::vector<double> pl_at, uy_at;  // per output time (Tv 0.1, 0.5, 1)
   double heat = 0, water = 0, mechanics = 0, geometry = 0;
   double m_nbr = 0, m_grad = 0, m_const = 0, m_mom = 0, m_upd = 0;
 };
@@ -107,6 +108,10 @@ Row run_one(const Variant& v, double dx) {
   w.e_pl = e.at("max_e_pl").get<double>();
   w.e_uy = e.at("max_e_uy").get<double>();
   if (e.contains("max_e_T")) w.e_T = e.at("max_e_T").get<double>();
+  for (const json& x : e.at("errors")) {
+    w.pl_at.push_back(x.at("e_pl").get<double>());
+    w.uy_at.push_back(x.at("e_uy").get<double>());
+  }
   w.heat = ts.at("heat").get<double>();
   w.water = ts.at("water").get<double>();
   w.mechanics = ts.at("mechanics").get<double>();
@@ -124,13 +129,20 @@ std::string csv_of(const std::vector<Row>& rows) {
   o.precision(8);
   o << "variant,dx_m,particles,macro_steps,mechanical_steps,time_scaling_max,wall_s,max_e_pl,"
        "max_e_uy,max_e_T,heat_s,water_s,mechanics_s,geometry_s,mech_neighbours_s,"
-       "mech_velocity_gradient_s,mech_constitutive_s,mech_momentum_s,mech_update_s\n";
+       "mech_velocity_gradient_s,mech_constitutive_s,mech_momentum_s,mech_update_s,"
+       "e_pl_Tv0.1,e_pl_Tv0.5,e_pl_Tv1,e_uy_Tv0.1,e_uy_Tv0.5,e_uy_Tv1\n";
   for (const Row& w : rows) {
     o << w.variant << "," << w.dx << "," << w.particles << "," << w.macro << "," << w.mech << ","
       << w.S_max << "," << w.wall << "," << w.e_pl << "," << w.e_uy << ",";
     if (std::isfinite(w.e_T)) o << w.e_T;
     o << "," << w.heat << "," << w.water << "," << w.mechanics << "," << w.geometry << ","
-      << w.m_nbr << "," << w.m_grad << "," << w.m_const << "," << w.m_mom << "," << w.m_upd << "\n";
+      << w.m_nbr << "," << w.m_grad << "," << w.m_const << "," << w.m_mom << "," << w.m_upd;
+    for (const auto* f : {&w.pl_at, &w.uy_at})
+      for (std::size_t k = 0; k < 3; ++k) {
+        o << ",";
+        if (k < f->size()) o << (*f)[k];
+      }
+    o << "\n";
   }
   return o.str();
 }

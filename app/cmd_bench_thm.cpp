@@ -53,6 +53,7 @@ json thm_block(int n, double end_s) {
        {{"integrator", "tpi"},
         {"alpha", 0.5},
         {"sweeps", 1},
+        {"Kl_Pa", 1e7},
         {"materials", {{"clay", {{"k_m_s", 1e-8}, {"k_frozen_m_s", 1e-12}}}}},
         {"boundaries",
          {{{"boundary", "top"}, {"type", "drained"}, {"pl_Pa", 0.0}},
@@ -128,6 +129,9 @@ int bench_thm(const std::vector<std::string>& argv) {
   const std::string out = a.option("out", "out/bench/thm");
   const bool quick = a.flag("quick");
   make_output_dir(out);
+  // the 1e4 scene as a file, for `casmf sph --check` and for reading
+  write_file_atomic((fs::path(out) / "bench_thm_100.json").string(),
+                    thm_block(100, 0.01).dump(2) + "\n");
   Provenance prov("bench thm", argv_strings(argv));
   prov.add_input(data_dir() + "/params/table5_clay.json");
   const int max_threads = omp_get_max_threads();
