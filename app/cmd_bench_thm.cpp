@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "casmf/integrate.hpp"
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/coupling.hpp"
@@ -75,6 +76,7 @@ json thm_block(int n, double end_s) {
 struct Rate {
   int n = 0, threads = 0;
   std::size_t particles = 0, solid = 0, thawed = 0;
+  std::size_t plastic = 0, substepped = 0;  // CASM-F status of the last mechanical step
   long macro = 0, mech = 0;
   double loop = 0, wall = 0, rate = 0;
   double heat = 0, water = 0, mechanics = 0, geometry = 0;
@@ -107,6 +109,11 @@ Rate measure(int n, int threads, long steps) {
   w.solid = c.at("particles").at("solid_total").get<std::size_t>();
   for (std::size_t i = 0; i < w.particles; ++i)
     if (m->P().T[i] > casmf::kZeroCelsius) ++w.thawed;
+  for (std::size_t i = 0; i < w.particles; ++i) {
+    const auto st = Status(m->mech->fields().status[i]);
+    if (st == Status::plastic) ++w.plastic;
+    if (st == Status::substepped) ++w.substepped;
+  }
   w.macro = c.at("macro_steps").get<long>();
   w.mech = c.at("mechanical_steps").get<long>();
   w.heat = ts.at("heat").get<double>();
@@ -146,23 +153,27 @@ int bench_thm(const std::vector<std::string>& argv) {
       rows.push_back(measure(n, t, steps));
       const Rate& w = rows.back();
       std::printf(
-          "thm: %6zu particles (%zu solid, %zu thawed at the end), %d thread(s): %ld macro "
-          "steps (%ld mechanical), %.2f s in the loop (%.2f s wall): %.3g particle-steps/s\n",
-          w.particles, w.solid, w.thawed, t, w.macro, w.mech, w.loop, w.wall, w.rate);
+          "thm: %6zu particles (%zu solid; at the end %zu thawed, %zu plastic, %zu sub-stepped), "
+          "%d thread(s): %ld macro steps (%ld mechanical), %.2f s in the loop (%.2f s wall): "
+          "%.3g particle-steps/s\n",
+          w.particles, w.solid, w.thawed, w.plastic, w.substepped, t, w.macro, w.mech, w.loop,
+          w.wall, w.rate);
       std::fflush(stdout);
     }
   omp_set_num_threads(max_threads);
 
   std::ostringstream csv;
   csv.precision(6);
-  csv << "particles,solid_particles,threads,macro_steps,mechanical_steps,loop_s,wall_s,"
+  csv << "particles,solid_particles,plastic_at_end,substepped_at_end,threads,macro_steps,"
+         "mechanical_steps,loop_s,wall_s,"
          "particle_steps_per_s,heat_s,water_s,mechanics_s,geometry_s,mech_neighbours_s,"
          "mech_velocity_gradient_s,mech_constitutive_s,mech_momentum_s,mech_update_s\n";
   for (const Rate& w : rows)
-    csv << w.particles << "," << w.solid << "," << w.threads << "," << w.macro << "," << w.mech
-        << "," << w.loop << "," << w.wall << "," << w.rate << "," << w.heat << "," << w.water << ","
-        << w.mechanics << "," << w.geometry << "," << w.m_nbr << "," << w.m_grad << "," << w.m_const
-        << "," << w.m_mom << "," << w.m_upd << "\n";
+    csv << w.particles << "," << w.solid << "," << w.plastic << "," << w.substepped << ","
+        << w.threads << "," << w.macro << "," << w.mech << "," << w.loop << "," << w.wall << ","
+        << w.rate << "," << w.heat << "," << w.water << "," << w.mechanics << "," << w.geometry
+        << "," << w.m_nbr << "," << w.m_grad << "," << w.m_const << "," << w.m_mom << "," << w.m_upd
+        << "\n";
   const std::string path = (fs::path(out) / "thm_rates.csv").string();
   write_file_atomic(path, csv.str());
   json s;
