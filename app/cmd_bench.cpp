@@ -15,7 +15,7 @@ int run(const std::vector<std::string>& argv) {
   if (it == bench_targets().end()) throw UsageError("unknown bench target '" + argv[0] + "'");
   return it->second.run(std::vector<std::string>(argv.begin() + 1, argv.end()));
 }
-const CommandRegistrar reg({"bench", "bench material|path FILE|sph [--out DIR]",
+const CommandRegistrar reg({"bench", "bench TARGET [...] (casmf bench with no target lists them)",
                             "speed against error: rates.csv or work_precision.csv, PNG figures",
                             run});
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "casmf/relations/suction.hpp"
 #include "casmf/sph/simulation.hpp"
 
 namespace casmf::sph {
@@ -35,7 +36,11 @@ std::string dump_state(std::size_t i, const Particles<2>& P, const MaterialState
   o << "] Pa, p0* = " << st.p0 << " Pa, s0 = " << st.s0 << " Pa, R = " << st.R << ", e = " << st.e
     << ", ev_p = " << st.ev_p << ", eq_p = " << st.eq_p << ", ev_sp = " << st.ev_sp << "; deps = [";
   for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << in.deps[k];
-  o << "], si = " << in.si_n << " -> " << in.si_np1 << " Pa";
+  if (in.prescribed_suction)
+    o << "], si = " << in.si_n << " -> " << in.si_np1 << " Pa";
+  else
+    o << "], T = " << in.T_n - kZeroCelsius << " -> " << in.T_np1 - kZeroCelsius
+      << " degC (suction from T)";
   return o.str();
 }
 
