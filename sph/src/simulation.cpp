@@ -420,6 +420,13 @@ RunResult run(Model& m, const RunOptions& o) {
                                dir.string() + " > /dev/null 2>&1";
         if (ccmp.active() && std::system(cc.c_str()) != 0)
           std::fprintf(stderr, "note: plot_consolidation.py failed; no consolidation.png\n");
+        for (const char* script : {"plot_fields.py", "plot_probes.py"}) {
+          if (!m.mech) break;  // coupled runs: field snapshots and monitoring series
+          const std::string c2 = py + " " + CASMF_SPH_SCRIPTS_DIR + "/" + script + " " +
+                                 dir.string() + " > /dev/null 2>&1";
+          if (std::system(c2.c_str()) != 0)
+            std::fprintf(stderr, "note: %s failed; its figure is missing\n", script);
+        }
       }
     }
   }
