@@ -407,14 +407,14 @@ RunResult run(Model& m, const RunOptions& o) {
     if (ccmp.active())
       write_file_atomic((dir / "consolidation_reference.csv").string(), ccmp.csv());
     write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n");
-    if (o.figures && !s.profiles.empty()) {
+    if (o.figures && (!s.profiles.empty() || m.mech)) {
       const std::string py = "/usr/bin/python3";
       if (!std::filesystem::exists(py)) {
         std::fprintf(stderr, "note: %s is missing; no figures written\n", py.c_str());
       } else {
         const std::string cmd = py + " " + CASMF_SPH_SCRIPTS_DIR + "/plot_profiles.py " +
                                 dir.string() + " > /dev/null 2>&1";
-        if (std::system(cmd.c_str()) != 0)
+        if (!s.profiles.empty() && std::system(cmd.c_str()) != 0)
           std::fprintf(stderr, "note: plot_profiles.py failed (matplotlib?); no figures written\n");
         const std::string cc = py + " " + CASMF_SPH_SCRIPTS_DIR + "/plot_consolidation.py " +
                                dir.string() + " > /dev/null 2>&1";
