@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "casmf/io/output.hpp"
+#include "casmf/sph/consolidation_reference.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
 
@@ -52,23 +53,6 @@ json read_json(const std::string& path) {
   return json::parse(f, nullptr, true, true);
 }
 
-// The 7 m column at spacing dx, six particles wide, the centre-line profile on the particle
-// rows, output times at the given Tv (t = Tv L^2 / c_v), no VTU files.
-json column_at(json j, double dx, const std::vector<double>& Tv, double cv) {
-  const double L = 7.0, w = 6 * dx;
-  j["dx_m"] = dx;
-  j["bodies"][0]["rectangle_m"] = {0.0, 0.0, w, L};
-  j["outputs"]["profiles"] = {{{"name", "centre"},
-                               {"from_m", {0.5 * w + 0.5 * dx, 0.5 * dx}},
-                               {"to_m", {0.5 * w + 0.5 * dx, L - 0.5 * dx}},
-                               {"points", int(std::lround(L / dx))}}};
-  j["outputs"].erase("probes");
-  std::vector<double> times;
-  for (double tv : Tv) times.push_back(tv * L * L / cv);
-  j["time"] = {{"end_s", times.back()}, {"output_times_s", times}, {"vtu_interval_s", 0.0}};
-  return j;
-}
-
 struct Row {
   std::string variant;
   double dx = 0.0;
@@ -83,7 +67,7 @@ struct Row {
 
 Row run_one(const Variant& v, double dx) {
   const std::string file = data_dir() + "/scenes/" + v.scene + ".json";
-  json j = column_at(read_json(file), dx, {0.1, 0.5, 1.0}, v.cv);
+  json j = sph::consolidation_column(read_json(file), dx, {0.1, 0.5, 1.0}, v.cv);
   if (v.sweeps > 0) j["hydraulic"]["sweeps"] = v.sweeps;
   j["coupling"]["time_scaling_max"] = v.scaling;
   j["coupling"]["mechanical_steps"] = 1;

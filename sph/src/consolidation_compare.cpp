@@ -39,8 +39,7 @@ ConsolidationComparison::ConsolidationComparison(const Model& m) {
   const double L = b.box[3] - b.box[1], q = ms.surcharge;
   y0_ = b.box[1];
   T0_C_ = s.T0_C;
-  if (type_ == "terzaghi") {
-    TerzaghiSpec t;
+  auto common = [&](auto& t) {  // the parameters both closed forms share, from the scene
     t.L = L;
     t.q = q;
     t.E = mm.E;
@@ -48,6 +47,10 @@ ConsolidationComparison::ConsolidationComparison(const Model& m) {
     t.k = hs.materials[b.material].k_unfrozen;
     t.gamma_w = hs.gamma_w();
     t.n = s.materials[b.material].porosity;
+  };
+  if (type_ == "terzaghi") {
+    TerzaghiSpec t;
+    common(t);
     t.Kl = hs.Kl;
     terzaghi_ = std::make_unique<Terzaghi>(t);
     scale_u_ = std::abs(terzaghi_->uy(b.box[3], terzaghi_->time_for_Tv(50.0)) -
@@ -63,13 +66,7 @@ ConsolidationComparison::ConsolidationComparison(const Model& m) {
       if (bs.side == Side::y_max && bs.type == BoundarySpec::Type::temperature) T_top = bs.T_C;
     if (std::isnan(T_top)) bad(s, "thermoelastic_consolidation needs a temperature on the top");
     ThermoelasticSpec t;
-    t.L = L;
-    t.q = q;
-    t.E = mm.E;
-    t.nu = mm.nu;
-    t.k = hs.materials[b.material].k_unfrozen;
-    t.gamma_w = hs.gamma_w();
-    t.n = hm.porosity;
+    common(t);
     t.lambda = hm.law.a;
     t.C = hm.rho_c;
     t.beta = mm.alpha_T;
@@ -100,13 +97,12 @@ double ConsolidationComparison::ref_T(double y, double t) const {
   return thermo_ ? T0_C_ + thermo_->theta(y - y0_, t) : T0_C_;
 }
 
-void ConsolidationComparison::sample(const Model& m, double t, double x, double y,
-                                     Row& r) const {
+void ConsolidationComparison::sample(const Model& m, double t, double x, double y, Row& r) const {
   const Particles<2>& P = m.P();
   const MechFields& F = m.mech->fields();
   std::vector<double> uy(P.size(), 0.0), T(P.size());
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const std::int64_t j = i < P.n_real ? std::int64_t(i)
+    const std::int64_t j = i < P.n_real                ? std::int64_t(i)
                            : P.kind[i] == Kind::mirror ? P.source[i]
                                                        : -1;
     if (j >= 0) uy[i] = F.u[1][std::size_t(j)];

@@ -160,4 +160,20 @@ double Thermoelastic::uy(double y, double t) const {
   return (pl_int - s_.q * y + Kb * theta_int) / M_;
 }
 
+nlohmann::json consolidation_column(nlohmann::json j, double dx, const std::vector<double>& Tv,
+                                    double c_v) {
+  const double L = 7.0, w = 6 * dx;
+  j["dx_m"] = dx;
+  j["bodies"][0]["rectangle_m"] = {0.0, 0.0, w, L};
+  j["outputs"]["profiles"] = {{{"name", "centre"},
+                               {"from_m", {0.5 * w + 0.5 * dx, 0.5 * dx}},
+                               {"to_m", {0.5 * w + 0.5 * dx, L - 0.5 * dx}},
+                               {"points", int(std::lround(L / dx))}}};
+  j["outputs"].erase("probes");
+  std::vector<double> times;
+  for (double tv : Tv) times.push_back(tv * L * L / c_v);
+  j["time"] = {{"end_s", times.back()}, {"output_times_s", times}, {"vtu_interval_s", 0.0}};
+  return j;
+}
+
 }  // namespace casmf::sph

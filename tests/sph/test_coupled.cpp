@@ -11,7 +11,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include "casmf/io/input_error.hpp"
+#include "casmf/sph/consolidation_reference.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
@@ -31,23 +34,6 @@ json read(const std::string& rel) {
   return json::parse(f, nullptr, true, true);
 }
 
-// The column scene at spacing dx, six particles wide, its centre-line profile on the particle
-// rows, and the output times at the given Tv (t = Tv L^2 / c_v).
-json column_at(json j, double dx, const std::vector<double>& Tv, double c_v) {
-  const double L = 7.0, w = 6 * dx;
-  j["dx_m"] = dx;
-  j["bodies"][0]["rectangle_m"] = {0.0, 0.0, w, L};
-  j["outputs"]["profiles"] = {{{"name", "centre"},
-                               {"from_m", {0.5 * w + 0.5 * dx, 0.5 * dx}},
-                               {"to_m", {0.5 * w + 0.5 * dx, L - 0.5 * dx}},
-                               {"points", int(std::lround(L / dx))}}};
-  j["outputs"].erase("probes");
-  std::vector<double> times;
-  for (double tv : Tv) times.push_back(tv * L * L / c_v);
-  j["time"] = {{"end_s", times.back()}, {"output_times_s", times}, {"vtu_interval_s", 0.0}};
-  return j;
-}
-
 json run_scene(const json& j, const std::string& name) {
   auto m = build_model(scene_from_json(j, data("scenes/" + name), {}));
   RunOptions o;
@@ -62,8 +48,9 @@ const double kCvIncompressible = 4e-3 * kM / 9810.0;
 
 TEST(CoupledTerzaghi, ExplicitWithArtificialKlWithin2Percent) {
   const double cv = kCvIncompressible / 2.0;  // n/Kl = 1/M: the storage doubles
-  const json s = run_scene(column_at(read("scenes/terzaghi_explicit.json"), 0.1, {0.1, 0.5}, cv),
-                           "terzaghi_explicit.json");
+  const json s =
+      run_scene(consolidation_column(read("scenes/terzaghi_explicit.json"), 0.1, {0.1, 0.5}, cv),
+                "terzaghi_explicit.json");
   const json& r = s.at("consolidation_reference");
   EXPECT_NEAR(r.at("c_v_m2_s").get<double>(), cv, 1e-6 * cv);
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
@@ -74,15 +61,16 @@ TEST(CoupledTerzaghi, ExplicitWithArtificialKlWithin2Percent) {
 
 TEST(CoupledTerzaghi, TpiIncompressibleWithin2Percent) {
   const json s = run_scene(
-      column_at(read("scenes/terzaghi.json"), 0.1, {0.1, 0.5}, kCvIncompressible), "terzaghi.json");
+      consolidation_column(read("scenes/terzaghi.json"), 0.1, {0.1, 0.5}, kCvIncompressible),
+      "terzaghi.json");
   const json& r = s.at("consolidation_reference");
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
   EXPECT_LT(r.at("max_e_uy").get<double>(), 0.02);
 }
 
 TEST(CoupledThermoelastic, PressureDisplacementAndTemperatureWithin2Percent) {
-  const json s = run_scene(column_at(read("scenes/thermoelastic_consolidation.json"), 0.1,
-                                     {0.1, 0.5}, kCvIncompressible),
+  const json s = run_scene(consolidation_column(read("scenes/thermoelastic_consolidation.json"),
+                                                0.1, {0.1, 0.5}, kCvIncompressible),
                            "thermoelastic_consolidation.json");
   const json& r = s.at("consolidation_reference");
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
@@ -91,7 +79,8 @@ TEST(CoupledThermoelastic, PressureDisplacementAndTemperatureWithin2Percent) {
 }
 
 TEST(CoupledThreads, OneAndTwoThreadsGiveIdenticalFields) {
-  json j = column_at(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02}, 5.243);
+  json j =
+      consolidation_column(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02}, 5.243);
   const std::int64_t saved = parallel_threshold;
   parallel_threshold = 0;
   std::vector<double> pl[2], uy[2], T[2];
@@ -143,12 +132,14 @@ TEST(CoupledScene, BadKeysAreNamed) {
 }
 
 TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
-  json j = column_at(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02, 0.04}, 5.243);
+  json j = consolidation_column(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02, 0.04},
+                                5.243);
   const double t_end = j["time"]["end_s"].get<double>();
   j["coupling"]["checkpoint_interval_s"] = 0.5 * t_end;
   j["coupling"]["adaptive_scaling"] = {{"v_rms_m_s", 1e-9}, {"quiet_steps", 3}};
   j["coupling"]["time_scaling_max"] = 2.0;
-  const std::string base = ::testing::TempDir() + "casmf_restart";
+  // one folder per process: ctest runs and other checkouts may run this test at the same time
+  const std::string base = ::testing::TempDir() + "casmf_restart_" + std::to_string(::getpid());
   std::filesystem::remove_all(base);
   const Scene s = scene_from_json(j, data("scenes/thermoelastic_consolidation.json"), {});
   auto fields = [](const Model& m) {

@@ -5,6 +5,8 @@
 // stress, pl positive in compression, uy positive upward. No gravity: pl is the excess over
 // hydrostatic.
 #pragma once
+#include <nlohmann/json.hpp>
+#include <vector>
 
 namespace casmf::sph {
 
@@ -94,5 +96,12 @@ class Thermoelastic {
   ThermoelasticSpec s_;
   double M_, K_;
 };
+
+// A consolidation column scene (terzaghi*.json, thermoelastic_consolidation.json) resized for
+// a resolution study: spacing dx, six particles wide (narrower columns lose stability), the
+// 7 m height kept, the centre-line profile on the particle rows, output times at the given Tv
+// (t = Tv L^2 / c_v, c_v in m^2/s), probes dropped, no VTU files.
+nlohmann::json consolidation_column(nlohmann::json scene, double dx, const std::vector<double>& Tv,
+                                    double c_v);
 
 }  // namespace casmf::sph
