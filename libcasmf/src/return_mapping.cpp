@@ -591,7 +591,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.ln_p0n = std::log(n.p0 / P.Pr);
 
   // Elastic predictor with the step's final suction; SI plastic if si exceeds s0.
-  c.si = si1 > n.s0;
+  c.si = !opt.elastic_only && si1 > n.s0;
   const double dls0 =
       c.si ? (lam - P.kappa_s) / v * std::log((si1 + kAtmosphere) / (n.s0 + kAtmosphere)) : 0.0;
   const double p0_tr = harden_p0(n.p0, -dls0, 0.0, Sr1, v, P);
@@ -664,6 +664,11 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return true;
   };
 
+  if (opt.elastic_only) {
+    elastic_step_closed_form(c, el_d, n, in, sn, de, dsi_dT, out);
+    out.state.R = n.R;
+    return out;
+  }
   // Tension beyond ps in the elastic predictor.
   if (!(el.p + ps > 1e-12 * c.pref)) {
     apex_return(false);

@@ -97,3 +97,37 @@ TEST(Elasticity, StiffnessFloorBelowPmin) {
   EXPECT_NEAR(elastic_strain_to(r.p, up.p, Sr, v, P), 2e-3, 1e-14);
   EXPECT_GT(r.K_sec, 0.0);
 }
+
+// IntegrateOptions::elastic_only: on a step that integrate finds elastic, the same stress,
+// tangent and void ratio; on a step that would yield (compression far past p0*), still the
+// elastic law, with p0*, s0 and R unchanged.
+TEST(Elasticity, ElasticOnlyMatchesIntegrateOnAnElasticStepAndNeverYields) {
+  const CasmfParams P = table("table1").params;
+  const CasmfModel m(P);
+  const double si = 0.8e6;
+  MaterialState s = m.initial_state(-4e5 * identity6(), 0.65e6, 1.2e6, 1.21, si);
+  StepInput in;
+  in.prescribed_suction = true;
+  in.si_n = in.si_np1 = si;
+  in.deps = voigt(2e-3, 1.5e-3, 1e-3, 4e-4, 0, 0);
+  IntegrateOptions eo;
+  eo.elastic_only = true;
+  const StepResult full = m.integrate(s, in), el = m.integrate(s, in, eo);
+  ASSERT_EQ(full.status, Status::elastic);
+  ASSERT_EQ(el.status, Status::elastic);
+  EXPECT_LT((full.state.sig - el.state.sig).cwiseAbs().maxCoeff(), 1e-9 * 4e5);
+  EXPECT_LT((full.tangent - el.tangent).cwiseAbs().maxCoeff(), 1e-9 * full.tangent.norm());
+  EXPECT_DOUBLE_EQ(full.state.e, el.state.e);
+  // a compression that the full law meets with plastic flow
+  in.deps = voigt(-2e-2, -2e-2, -2e-2, 0, 0, 0);
+  const StepResult fp = m.integrate(s, in), ep = m.integrate(s, in, eo);
+  ASSERT_NE(fp.status, Status::elastic);
+  ASSERT_EQ(ep.status, Status::elastic);
+  EXPECT_EQ(ep.state.p0, s.p0);
+  EXPECT_EQ(ep.state.R, s.R);
+  EXPECT_EQ(ep.state.ev_p, 0.0);
+  const double v = 1.0 + s.e, Sr = m.saturation(si);
+  const double c = P.kappa * (1.0 - Sr) * P.Ki / v;
+  const double p_exact = (4e5 + c) * std::exp(v * 6e-2 / P.kappa) - c;
+  EXPECT_NEAR(mean_pressure(ep.state.sig), p_exact, 1e-10 * p_exact);
+}

@@ -38,6 +38,11 @@ struct IntegrateOptions {
   int max_iterations = 30;    // per Newton solve
   int max_substep_level = 8;  // up to 2^level sub-steps before giving up
   bool tangent = true;        // compute the consistent tangent
+  // Elasticity only (model/elasticity.hpp, eq. 38): no LC or SI mechanism, no tension cut; the
+  // state keeps p0*, s0 and R. For material points that stay elastic (a rock layer) and for
+  // elastic stages. The step is the closed-form elastic step that integrate takes inside the
+  // yield surface.
+  bool elastic_only = false;
   // Diagnostics: when set, the scaled residual norm of every Newton iterate is written here
   // (at most 64 entries; the count goes to *trace_count). Used to show quadratic convergence.
   double* trace = nullptr;
