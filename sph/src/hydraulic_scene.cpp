@@ -136,10 +136,21 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   h.elevation_head = r.boolean("elevation_head", true);
   if (r.has("ponding")) {
     const JsonReader p = r.object("ponding");
-    p.only({"boundary", "head_m"});
+    p.only({"boundary", "surface", "head_m"});
     h.ponding = true;
-    if (!p.has("boundary")) p.fail("boundary", "missing: expected a scene boundary name");
-    h.ponding_boundary = boundary_named(p, "boundary");
+    h.ponding_surface = p.boolean("surface", false);
+    if (h.ponding_surface) {
+      if (p.has("boundary"))
+        p.fail("boundary", "expected one of \"boundary\" and \"surface\": true, not both");
+      if (!s.free_surface)
+        p.fail("surface",
+               "ponding on the surface needs thermal.free_surface (the detected surface "
+               "particles, sum_j W_ij V_j < threshold)");
+    } else {
+      if (!p.has("boundary"))
+        p.fail("boundary", "missing: expected a scene boundary name or \"surface\": true");
+      h.ponding_boundary = boundary_named(p, "boundary");
+    }
     h.ponding_head = p.number("head_m", "the ponding pressure head (m)", -0.1);
   }
   if (r.has("initial")) {

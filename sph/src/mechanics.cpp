@@ -18,10 +18,23 @@ double pwave_modulus(double E, double nu) {
   return E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
 }
 
+bool inside_polygon(const std::vector<std::array<double, 2>>& v, double x, double y) {
+  bool in = false;
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+    if ((v[i][1] > y) != (v[j][1] > y) &&
+        x < (v[j][0] - v[i][0]) * (y - v[i][1]) / (v[j][1] - v[i][1]) + v[i][0])
+      in = !in;
+  return in;
+}
+
+// The body holding a point: the first polygon that contains it or box (the bounding boxes of
+// two polygons that share an edge overlap; their interiors do not).
 int body_of(const Scene& s, double x, double y) {
   for (std::size_t b = 0; b < s.bodies.size(); ++b) {
-    const auto& bx = s.bodies[b].box;
-    if (x >= bx[0] && x <= bx[2] && y >= bx[1] && y <= bx[3]) return int(b);
+    const BodySpec& B = s.bodies[b];
+    const auto& bx = B.box;
+    if (!(x >= bx[0] && x <= bx[2] && y >= bx[1] && y <= bx[3])) continue;
+    if (!B.polygon || inside_polygon(B.vertices, x, y)) return int(b);
   }
   return 0;
 }
@@ -81,17 +94,37 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
             d.body);
       }
   }
-  // walls: along the side and past its corners
+  // walls: along the side and past its corners; on a polygon body, along the part of its
+  // bounding-box side that the polygon touches (its particles within dx of the side)
   for (const WallSpec& w : spec_.walls) {
     const auto& bx = s.bodies[w.body].box;
     const int mat = s.bodies[w.body].material;
     const MechMode mode =
         w.type == WallSpec::Type::no_slip ? MechMode::no_slip : MechMode::free_slip;
     const bool along_x = w.side == Side::y_min || w.side == Side::y_max;
-    const long n = std::lround((along_x ? bx[2] - bx[0] : bx[3] - bx[1]) / dx);
+    double a0 = along_x ? bx[0] : bx[1];
+    long n = std::lround((along_x ? bx[2] - bx[0] : bx[3] - bx[1]) / dx);
+    if (s.bodies[w.body].polygon) {
+      const int ax = along_x ? 1 : 0;  // the axis normal to the side
+      const double plane = w.side == Side::x_min   ? bx[0]
+                           : w.side == Side::x_max ? bx[2]
+                           : w.side == Side::y_min ? bx[1]
+                                                   : bx[3];
+      double lo = INFINITY, hi = -INFINITY;
+      for (std::size_t i = 0; i < n_body; ++i)
+        if (body[i] == w.body && std::abs(P.x[ax][i] - plane) < dx) {
+          lo = std::min(lo, P.x[1 - ax][i]);
+          hi = std::max(hi, P.x[1 - ax][i]);
+        }
+      if (!(hi >= lo))
+        throw std::runtime_error(s.file + ": mechanical.walls: body \"" + s.bodies[w.body].name +
+                                 "\" has no particle within dx of its side");
+      a0 = lo - 0.5 * dx;
+      n = std::lround((hi - lo) / dx) + 1;
+    }
     for (int k = 0; k < w.layers; ++k)
       for (long t = -w.layers; t < n + w.layers; ++t) {
-        const double a = (along_x ? bx[0] : bx[1]) + (t + 0.5) * dx;
+        const double a = a0 + (t + 0.5) * dx;
         double x = 0, y = 0;
         std::array<double, 2> nrm{};
         switch (w.side) {
@@ -210,6 +243,11 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
     c_max_ = std::max(c_max_, std::sqrt(M / F_.rho[i]));
   }
   eta_ = spec_.eta_damping;
+  damp_all_ = spec_.damped_materials.empty();
+  damped_.assign(N, 1);
+  if (!damp_all_)
+    for (std::size_t i = 0; i < N; ++i) damped_[i] = spec_.damped_materials[P.material[i]];
+  body_ = body;
   skin_ = spec_.skin_over_dx > 0.0 ? spec_.skin_over_dx * dx : 0.0;
   radius_ = K.support() + skin_;
   copy_partner_stress();
@@ -348,6 +386,7 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
     }
     IntegrateOptions opt;
     opt.tangent = refresh_c;
+    opt.elastic_only = elastic_stage_ || !mm.plastic;
     const StepResult r = mm.model->integrate(st, in, opt);
     F_.status[i] = std::uint8_t(r.status);
     if (r.status == Status::failed) {
@@ -470,8 +509,9 @@ void Mechanics::momentum() {
       ax += mj * (txx * rx + txy * ry) * f;
       ay += mj * (txy * rx + tyy * ry) * f;
     }
-    F_.a[0][i] = ax - cd * F_.v[0][i] + spec_.gravity[0];
-    F_.a[1][i] = ay - cd * F_.v[1][i] + spec_.gravity[1];
+    const double cdi = damp_all_ || damped_[i] ? cd : 0.0;
+    F_.a[0][i] = ax - cdi * F_.v[0][i] + spec_.gravity[0];
+    F_.a[1][i] = ay - cdi * F_.v[1][i] + spec_.gravity[1];
   }
   T_.momentum += omp_get_wtime() - t0;
 }
@@ -532,11 +572,14 @@ void Mechanics::step(double dt) {
 
 long Mechanics::gravity_loading() {
   eta_ = spec_.loading_eta;
+  damp_all_ = true;
+  elastic_stage_ = spec_.loading_elastic;
   double ke_max = 0.0;
   long n = 0;
   for (;; ++n) {
     if (n >= spec_.loading_max_steps) {
       eta_ = spec_.eta_damping;
+      elastic_stage_ = false;
       throw std::runtime_error(m_.scene.file + ": the gravity-loading stage did not settle in " +
                                std::to_string(n) + " steps (kinetic energy " +
                                std::to_string(kinetic_energy()) + " J/m of a largest " +
@@ -554,7 +597,31 @@ long Mechanics::gravity_loading() {
     }
   first_ = true;  // the leap-frog restarts from rest
   eta_ = spec_.eta_damping;
+  damp_all_ = spec_.damped_materials.empty();
+  elastic_stage_ = false;
+  if (spec_.loading_p0_reset) reset_p0();
   return n + 1;
+}
+
+// p0* = OCR max(p*, p0_min) on the casm-f particles of plastic materials, s0 raised to the
+// suction, R through the stress (clipped to 1 where the stress lies outside the new reference
+// surface: counted, reported by the caller).
+void Mechanics::reset_p0() {
+  const Particles<2>& P = m_.P();
+  p0_outside_ = p0_reset_ = 0;
+  for (std::size_t i = 0; i < F_.mode.size(); ++i) {
+    if (!integrated(F_.mode[i])) continue;
+    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
+    if (mm.type != MechMaterialSpec::Type::casmf || !mm.plastic) continue;
+    MaterialState& st = F_.state[i];
+    st.p0 = spec_.loading_OCR * std::max(mean_pressure(st.sig), spec_.loading_p0_min);
+    st.s0 = std::max(st.s0, F_.si[i]);
+    const double R = mm.model->ratio_through(st.sig, st.p0, F_.si[i]);
+    if (!(R <= 1.0)) ++p0_outside_;
+    st.R = std::isfinite(R) ? std::min(R, 1.0) : 1.0;
+    ++p0_reset_;
+  }
+  copy_partner_stress();
 }
 
 }  // namespace casmf::sph

@@ -42,13 +42,13 @@ Side side_of(const JsonReader& r) {
 }
 
 MechMaterialSpec read_mech_material(const JsonReader& r, const std::string& dir) {
-  r.only({"model", "file", "Sr", "E_Pa", "nu", "rho_kg_m3", "alpha_T_1_K"});
+  r.only({"model", "file", "Sr", "E_Pa", "nu", "rho_kg_m3", "alpha_T_1_K", "plastic"});
   MechMaterialSpec m;
   const std::string model = r.string("model", "\"casm-f\" or \"elastic\"", "casm-f");
   m.rho = r.number("rho_kg_m3", "the density (kg/m^3)", 2000.0);
   if (!(m.rho > 0.0)) r.fail("rho_kg_m3", "expected a density > 0 (kg/m^3)");
   if (model == "elastic") {
-    for (const char* k : {"file", "Sr"})
+    for (const char* k : {"file", "Sr", "plastic"})
       if (r.has(k)) r.fail(k, "not allowed with model \"elastic\"");
     if (!r.has("E_Pa")) r.fail("E_Pa", "missing: expected Young's modulus (Pa)");
     m.type = MechMaterialSpec::Type::elastic;
@@ -82,6 +82,7 @@ MechMaterialSpec read_mech_material(const JsonReader& r, const std::string& dir)
   m.s0 = mat.initial.s0.value_or(NAN);
   m.e0 = mat.initial.e0.value_or(NAN);
   m.OCR = mat.initial.OCR.value_or(NAN);
+  m.plastic = r.boolean("plastic", true);
   return m;
 }
 
@@ -179,14 +180,27 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
   }
   if (r.has("damping")) {
     const JsonReader d = r.object("damping");
-    d.only({"eta"});
+    d.only({"eta", "materials"});
     spec->eta_damping = d.number("eta", "the damping factor eta_d (-)", 0.0);
     if (!(spec->eta_damping >= 0.0 && spec->eta_damping <= 1.0))
       d.fail("eta", "expected 0 <= eta_d <= 1 (-)");
+    if (d.has("materials")) {
+      const json& ml = d.json().at("materials");
+      if (!ml.is_array() || ml.empty())
+        d.fail("materials", "expected a non-empty list of material names (the damped ones)");
+      spec->damped_materials.assign(mat_names.size(), 0);
+      for (const json& e : ml) {
+        if (!e.is_string()) d.fail("materials", "expected material names, got " + e.dump());
+        const auto it = index.find(e.get<std::string>());
+        if (it == index.end())
+          d.fail("materials", "unknown material \"" + e.get<std::string>() + "\"");
+        spec->damped_materials[it->second] = 1;
+      }
+    }
   }
   if (r.has("gravity_loading")) {
     const JsonReader g = r.object("gravity_loading");
-    g.only({"eta", "ke_tolerance", "max_steps"});
+    g.only({"eta", "ke_tolerance", "max_steps", "elastic", "p0_reset"});
     spec->gravity_loading = true;
     spec->loading_eta = g.number("eta", "the damping factor of the stage (-)", 0.1);
     if (!(spec->loading_eta > 0.0 && spec->loading_eta <= 1.0))
@@ -197,6 +211,17 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
       g.fail("ke_tolerance", "expected 0 < tolerance < 1 (-)");
     spec->loading_max_steps = g.integer("max_steps", "the largest number of steps", 1000000);
     if (spec->loading_max_steps < 1) g.fail("max_steps", "expected >= 1");
+    spec->loading_elastic = g.boolean("elastic", false);
+    if (g.has("p0_reset")) {
+      const JsonReader p = g.object("p0_reset");
+      p.only({"OCR", "p0_min_Pa"});
+      spec->loading_p0_reset = true;
+      if (!p.has("OCR")) p.fail("OCR", "missing: expected the ratio p0*/p* after the stage (-)");
+      spec->loading_OCR = p.number("OCR", "the ratio p0*/p* after the stage (-)");
+      if (!(spec->loading_OCR >= 1.0)) p.fail("OCR", "expected OCR >= 1 (-)");
+      spec->loading_p0_min = p.number("p0_min_Pa", "the floor of p* in the reset (Pa)", 0.0);
+      if (!(spec->loading_p0_min >= 0.0)) p.fail("p0_min_Pa", "expected p0_min >= 0 (Pa)");
+    }
   }
   spec->cfl = r.number("cfl", "the solid Courant number (-)", 0.1);
   if (!(spec->cfl > 0.0 && spec->cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");
@@ -220,7 +245,6 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
         w.fail("type", "expected \"no_slip\" or \"free_slip\", got \"" + t + "\"");
       ws.layers = w.integer("layers", "the number of dummy layers", 3);
       if (ws.layers < 2 || ws.layers > 6) w.fail("layers", "expected 2 to 6 layers");
-      if (s.bodies[ws.body].polygon) w.fail("body", "walls need a rectangular body");
       spec->walls.push_back(ws);
     }
   }

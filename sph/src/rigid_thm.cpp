@@ -60,7 +60,11 @@ void build_hydraulic(Model& m) {
       }
     }
   }
-  if (hs.ponding) {
+  if (hs.ponding && hs.ponding_surface) {
+    // the free-surface particles of T-b (build_model detects them before this call)
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (m.geom.shepard[i] < s.free_surface_threshold) ponding[i] = 1;
+  } else if (hs.ponding) {
     const BoundarySpec& bs = boundary(s, hs.ponding_boundary);
     for (std::size_t i = 0; i < P.n_real; ++i)
       if (distance_to_face(s.bodies[bs.body], bs.side, P.x[0][i], P.x[1][i]) < s.dx) ponding[i] = 1;

@@ -78,9 +78,12 @@ ThermalProperties read_thermal(const JsonReader& t, double rho_i) {
 HeatMaterial read_material(const JsonReader& r, const std::string& name, const std::string& dir,
                            bool advection) {
   r.only({"file", "porosity", "thermal", "sfcc", "Tf_C", "Lf_J_kg", "rho_i_kg_m3", "rho_c_J_m3K",
-          "lambda_W_mK", "rho_c_adv_J_m3K", "notes"});
+          "lambda_W_mK", "rho_c_adv_J_m3K", "notes", "conductivity_factor"});
   HeatMaterial m;
   m.name = name;
+  // a factor on every conductivity (the paper's acceleration of the thaw, section 5.5.1)
+  const double fk = r.number("conductivity_factor", "the factor on the conductivities (-)", 1.0);
+  if (!(fk > 0.0)) r.fail("conductivity_factor", "expected a factor > 0 (-)");
   if (r.has("rho_c_J_m3K")) {
     // constant model (verification problems)
     for (const char* k : {"file", "thermal", "sfcc"})
@@ -107,6 +110,7 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
     }
     if (advection || r.has("rho_c_adv_J_m3K"))
       m.rho_c_adv = req_positive(r, "rho_c_adv_J_m3K", "the (rho c) of the moving water (J/m^3/K)");
+    m.law.a *= fk;
     return m;
   }
   m.mixture = true;
@@ -138,6 +142,9 @@ HeatMaterial read_material(const JsonReader& r, const std::string& name, const s
       m.curve.cc = cc;
     }
   }
+  m.props.lambda_s *= fk;
+  m.props.lambda_l *= fk;
+  m.props.lambda_i *= fk;
   m.rho_c_adv = r.number("rho_c_adv_J_m3K", "the (rho c) of the moving water (J/m^3/K)",
                          m.props.rho_l * m.props.c_l);
   if (!(m.rho_c_adv > 0.0)) r.fail("rho_c_adv_J_m3K", "expected > 0 (J/m^3/K)");

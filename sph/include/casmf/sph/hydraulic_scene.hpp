@@ -56,7 +56,8 @@ struct HydraulicSpec {
   std::vector<HydraulicBoundary> boundaries;
   bool ponding = false;
   std::string ponding_boundary;
-  double ponding_head = -0.1;  // m
+  bool ponding_surface = false;  // ponding on the detected free-surface particles
+  double ponding_head = -0.1;    // m
   // initial pore pressure: hydrostatic below a water table, or uniform
   bool water_table = false;
   double water_table_y = 0.0;  // m

@@ -39,6 +39,9 @@ struct MechMaterialSpec {
   double E = 0.0, nu = 0.0;  // elastic
   double alpha_T = 0.0;      // elastic: volumetric thermal expansion, 1/K
   double rho = 2000.0;       // kg/m^3
+  // casm-f: false keeps the material point on CASM-F's elastic law (IntegrateOptions::
+  // elastic_only) for the whole run (a rock layer that shares the soil's properties)
+  bool plastic = true;
   // casm-f initial-state defaults from the material file
   double p0 = NAN, s0 = NAN, e0 = NAN, OCR = NAN;
 };
@@ -76,12 +79,20 @@ struct MechanicalSpec {
   double eps_stress = 0.5;
   double n_stress = 0.0;  // 0: W(0)/W(dx)
   double eta_damping = 0.0;
+  // the scene's damping acts only on particles of these materials (by material index); empty:
+  // every particle. The gravity-loading stage damps every particle.
+  std::vector<std::uint8_t> damped_materials;
   // Gravity-loading stage before t = 0 (paper Fig. 21(b)): damped steps (eta_d = loading_eta)
   // until the kinetic energy falls below loading_ke_tolerance times its largest value, then
   // displacements and velocities are reset to zero; the scene's damping applies afterwards.
   bool gravity_loading = false;
   double loading_eta = 0.1, loading_ke_tolerance = 1e-6;
   long loading_max_steps = 1000000;
+  // the stage on the elastic law only (casm-f: IntegrateOptions::elastic_only)
+  bool loading_elastic = false;
+  // after the stage, casm-f particles of plastic materials take p0* = OCR max(p*, p0_min)
+  bool loading_p0_reset = false;
+  double loading_OCR = 1.0, loading_p0_min = 0.0;  // -, Pa
   double cfl = 0.1;
   bool jaumann = true;
   double skin_over_dx = 0.3;  // neighbour-list skin; < 0: rebuild every step
@@ -150,6 +161,12 @@ class Mechanics {
   void rebuild();              // neighbour list now
   // Runs the gravity-loading stage; returns the steps taken (throws if it does not settle).
   long gravity_loading();
+  // Particles whose p0* reset put them outside the reference surface (R clipped to 1), and the
+  // count reset, at the end of the last gravity-loading stage.
+  std::size_t p0_reset_outside() const { return p0_outside_; }
+  std::size_t p0_reset_count() const { return p0_reset_; }
+  // the body index of every particle (real particles by the polygon or box that holds them)
+  const std::vector<int>& body() const { return body_; }
   // Walls take the stress, pl, Sr and density of their partners (call after writing pl or the
   // stresses from outside).
   void copy_partner_stress();
@@ -167,7 +184,13 @@ class Mechanics {
   double c_max_ = 0.0, W_dx_ = 0.0;
   long step_ = 0;
   bool first_ = true;
-  double eta_ = 0.0;  // damping in force
+  double eta_ = 0.0;                  // damping in force
+  bool damp_all_ = true;              // the damping acts on every particle (gravity stage)
+  bool elastic_stage_ = false;        // casm-f on its elastic law (gravity stage)
+  std::vector<std::uint8_t> damped_;  // per particle: the scene's damping acts on it
+  std::vector<int> body_;
+  std::size_t p0_outside_ = 0, p0_reset_ = 0;
+  void reset_p0();
 };
 
 struct MechRunResult {

@@ -1,0 +1,139 @@
+#!/usr/bin/python3
+"""Writes the thaw-slope scenes (paper Lian et al. 2025, section 5.5; docs/slope-scenes.md).
+
+One geometry for every variant: an active layer (6 m thick, measured vertically) over a rock
+layer that follows the slope. All vertices are multiples of 1.2 m so that the lattices of the
+two bodies coincide at dx = 0.3, 0.6 and 1.2 m, and no particle centre lies on the shared edge.
+
+    /usr/bin/python3 sph/scripts/make_slope_scenes.py   (from the repository root)
+"""
+import json
+import os
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+OUT = os.path.join(ROOT, "data", "scenes")
+
+# geometry (m)
+L = 66.0  # width
+X_CREST, X_TOE = 16.8, 37.2  # the slope runs between these x
+Y_CREST, Y_TOE = 20.4, 8.4  # surface heights
+T_ACTIVE = 6.0  # vertical thickness of the active layer
+
+ACTIVE = [[0.0, Y_CREST - T_ACTIVE], [X_CREST, Y_CREST - T_ACTIVE], [X_TOE, Y_TOE - T_ACTIVE],
+          [L, Y_TOE - T_ACTIVE], [L, Y_TOE], [X_TOE, Y_TOE], [X_CREST, Y_CREST], [0.0, Y_CREST]]
+ROCK = [[0.0, 0.0], [L, 0.0], [L, Y_TOE - T_ACTIVE], [X_TOE, Y_TOE - T_ACTIVE],
+        [X_CREST, Y_CREST - T_ACTIVE], [0.0, Y_CREST - T_ACTIVE]]
+
+
+def surface_y(x):
+    if x <= X_CREST:
+        return Y_CREST
+    if x >= X_TOE:
+        return Y_TOE
+    return Y_CREST - (x - X_CREST) * (Y_CREST - Y_TOE) / (X_TOE - X_CREST)
+
+
+# Table 5 variants: material file, porosity
+SOILS = {"clay": ("../params/table5_clay.json", 0.40), "sand": ("../params/table5_sand.json", 0.50)}
+N_OVER_KL = 2.57e-7  # 1/Pa (Table 5)
+ACCELERATION = 2000.0  # the paper's factor on conductivities and permeabilities
+K_ROCK = 2.5e-10  # m/s, frozen rock (and the soil's initial value, which we set to 0)
+K_THAWED = 2.5e-8  # m/s, thawed active layer
+
+
+def probes(dx):
+    out = []
+    for name, x in (("High", 18.0), ("Middle", 27.0), ("Low", 36.0)):
+        out.append({"name": name, "at_m": [x, surface_y(x) - 0.5 * dx], "follow": "particle"})
+    for prefix, x in (("MNo", 27.0), ("BNo", 33.0)):
+        for k, depth in enumerate((1.2, 3.0, 4.2), start=1):
+            out.append({"name": "%s%d" % (prefix, k), "at_m": [x, surface_y(x) - depth],
+                        "follow": "particle"})
+    return out
+
+
+def scene(soil, variant):
+    file, n = SOILS[soil]
+    rho = (1.0 - n) * 2650.0 + n * 1000.0  # saturated bulk density (kg/m^3)
+    if variant == "full":
+        dx, end, outs, probe_dt = 0.3, 200 * 3600.0, [4 * 3600.0 * k for k in range(1, 51)], 600.0
+        dt_h_max, nm, smax = 1.0, 5, 2000.0
+    elif variant == "quick":
+        dx, end, outs, probe_dt = 0.6, 1800.0, [600.0, 1200.0, 1800.0], 60.0
+        dt_h_max, nm, smax = 2.0, 5, 2000.0
+    else:  # tiny: the test scene
+        dx, end, outs, probe_dt = 1.2, 20.0, [10.0, 20.0], 5.0
+        dt_h_max, nm, smax = 2.0, 2, 2000.0
+    name = "slope_%s%s" % (soil, "" if variant == "full" else "_" + variant)
+    if variant == "tiny":
+        name = "slope_tiny"
+    heat_mat = {"file": file, "porosity": n, "conductivity_factor": ACCELERATION}
+    mech_mat = {"model": "casm-f", "file": file, "rho_kg_m3": rho}
+    # the fixed bottom first: its rows past the corners are no-slip
+    walls = [{"body": "rock", "side": "y_min", "type": "no_slip"},
+             {"body": "active", "side": "x_min", "type": "free_slip"},
+             {"body": "rock", "side": "x_min", "type": "free_slip"},
+             {"body": "active", "side": "x_max", "type": "free_slip"},
+             {"body": "rock", "side": "x_max", "type": "free_slip"}]
+    return name, {
+        "name": name,
+        "description": ("Thaw-induced failure of a hypothetical slope (Lian et al. 2025, section "
+                        "5.5), %s active layer (Table 5) over an elastic rock layer, dx = %g m; "
+                        "conductivities and permeabilities x %g (the paper's acceleration). "
+                        "Written by sph/scripts/make_slope_scenes.py; docs/slope-scenes.md."
+                        % (soil, dx, ACCELERATION)),
+        "dimension": 2,
+        "dx_m": dx,
+        "physics": ["thermal", "hydraulic", "mechanical"],
+        "materials": {"soil": heat_mat, "rock": dict(heat_mat)},
+        "bodies": [{"name": "active", "polygon_m": ACTIVE, "material": "soil"},
+                   {"name": "rock", "polygon_m": ROCK, "material": "rock"}],
+        "boundaries": [
+            {"name": "left", "body": "active", "side": "x_min", "condition": "zero_flux"},
+            {"name": "left_rock", "body": "rock", "side": "x_min", "condition": "zero_flux"},
+            {"name": "bottom", "body": "rock", "side": "y_min", "condition": "zero_flux"},
+            {"name": "right", "body": "active", "side": "x_max", "condition": "zero_flux"},
+            {"name": "right_rock", "body": "rock", "side": "x_max", "condition": "zero_flux"}],
+        "thermal": {"free_surface": {"T_C": 5.0, "threshold": 0.84}},
+        "initial": {"T_C": -5.0},
+        "hydraulic": {
+            "integrator": "explicit",
+            "Kl_Pa": n / N_OVER_KL,
+            "Cs_u_1_Pa": 4e-6,
+            "thaw_front_impermeable": True,
+            "shepard_every": 1000,
+            "materials": {"soil": {"k_m_s": K_THAWED * ACCELERATION, "k_frozen_m_s": 0.0},
+                          "rock": {"k_m_s": K_ROCK * ACCELERATION,
+                                   "k_frozen_m_s": K_ROCK * ACCELERATION}},
+            "ponding": {"surface": True, "head_m": 0.0},
+            "initial": {"water_table_m": 0.0}},
+        "mechanical": {
+            "materials": {"soil": mech_mat, "rock": dict(mech_mat, plastic=False)},
+            "initial": {"active": {"p_star_Pa": 1000.0}, "rock": {"p_star_Pa": 1000.0}},
+            "gravity_m_s2": [0.0, -9.81],
+            "damping": {"eta": 0.05, "materials": ["rock"]},
+            "gravity_loading": {"eta": 0.1, "ke_tolerance": 1e-6, "max_steps": 400000,
+                                "elastic": True,
+                                "p0_reset": {"OCR": 2.1, "p0_min_Pa": 10000.0}},
+            "walls": walls},
+        "coupling": {"dt_h_max_s": dt_h_max, "mechanical_steps": nm, "time_scaling_max": smax},
+        "time": {"end_s": end, "output_times_s": outs, "probe_interval_s": probe_dt},
+        "outputs": {"probes": probes(dx)},
+    }
+
+
+def main():
+    for soil in ("clay", "sand"):
+        for variant in ("full", "quick"):
+            name, j = scene(soil, variant)
+            with open(os.path.join(OUT, name + ".json"), "w") as f:
+                json.dump(j, f, indent=2)
+                f.write("\n")
+    name, j = scene("clay", "tiny")
+    with open(os.path.join(OUT, name + ".json"), "w") as f:
+        json.dump(j, f, indent=2)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,187 @@
+// The thaw-slope scene pieces (docs/slope-scenes.md) on the tiny slope (dx = 1.2 m, two polygon
+// bodies: an active CASM-F layer over an elastic CASM-F rock layer): the elastic gravity stage
+// and the p0* reset after it, the vertical stress at the crest against rho g depth, walls on
+// polygon bodies, damping restricted to the rock, surface particles held at 5 degC and ponded at
+// pl = 0 after a few macro steps, no NaN; and the validation of the new keys.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "casmf/io/input_error.hpp"
+#include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/simulation.hpp"
+
+using namespace casmf;
+using namespace casmf::sph;
+using json = nlohmann::json;
+
+namespace {
+
+std::string data(const std::string& rel) {
+  return std::string(CASMF_DATA_DIR) + "/" + rel;
+}
+
+json tiny() {
+  std::ifstream f(data("scenes/slope_tiny.json"));
+  return json::parse(f, nullptr, true, true);
+}
+
+std::unique_ptr<Model> build(const json& j, SceneOverrides o = {}) {
+  return build_model(scene_from_json(j, data("scenes/slope_tiny.json"), o));
+}
+
+void expect_rejected(const json& j, const std::string& key) {
+  try {
+    build(j);
+    FAIL() << "accepted a scene with a bad " << key;
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+// material indices by name (the scene reader orders materials by name)
+int material(const Model& m, const std::string& name) {
+  for (std::size_t k = 0; k < m.scene.materials.size(); ++k)
+    if (m.scene.materials[k].name == name) return int(k);
+  return -1;
+}
+
+}  // namespace
+
+TEST(Slope, GravityStageGivesGeostaticStressAndResetsP0) {
+  auto m = build(tiny());
+  const int kSoil = material(*m, "soil");
+  ASSERT_GE(kSoil, 0);
+  Mechanics& mech = *m->mech;
+  const MechFields& F = mech.fields();
+  const Particles<2>& Q = m->solid->P();
+  const std::size_t n = Q.n_real;
+  // two bodies, both kinds of wall; walls only where the polygons touch their box sides
+  std::size_t n_soil = 0, n_rock = 0, n_slip = 0, n_fixed = 0;
+  for (std::size_t i = 0; i < n; ++i) (Q.material[i] == kSoil ? n_soil : n_rock) += 1;
+  for (std::size_t i = n; i < F.mode.size(); ++i) {
+    if (F.mode[i] == MechMode::free_slip) ++n_slip;
+    if (F.mode[i] == MechMode::no_slip) ++n_fixed;
+    // no wall particle beside the slope face or above the toe (x_max wall of the active layer
+    // ends three layers above its top at y = 8.4)
+    EXPECT_FALSE(Q.x[0][i] > 60.0 && Q.x[1][i] > 8.4 + 3 * 1.2 + 1e-9)
+        << "wall particle at " << Q.x[0][i] << ", " << Q.x[1][i];
+  }
+  EXPECT_GT(n_soil, 250u);
+  EXPECT_GT(n_rock, 250u);
+  EXPECT_GT(n_slip, 0u);
+  EXPECT_EQ(n_fixed, std::size_t(3 * (55 + 6)));  // three rows under 66 m, past both corners
+
+  const long steps = mech.gravity_loading();
+  EXPECT_GT(steps, 100);
+  EXPECT_EQ(mech.p0_reset_count(), n_soil);
+  const MechanicalSpec& ms = *m->scene.mechanical;
+  for (std::size_t i = 0; i < n; ++i) {
+    const MaterialState& st = F.state[i];
+    ASSERT_TRUE(st.sig.allFinite()) << i;
+    EXPECT_EQ(F.u[0][i], 0.0);
+    if (Q.material[i] == kSoil) {
+      const double p = mean_pressure(st.sig);
+      EXPECT_NEAR(st.p0, ms.loading_OCR * std::max(p, ms.loading_p0_min), 1e-9 * st.p0) << i;
+    } else {
+      EXPECT_EQ(st.eq_p, 0.0);  // elastic: no plastic strain, p0* untouched (2.1 kPa)
+      EXPECT_EQ(st.ev_p, 0.0);
+      EXPECT_NEAR(st.p0, 2100.0, 1e-9);
+    }
+  }
+  // total vertical stress sigma*_yy - Sr pl at the crest (x < 10 m), kernel-averaged over the
+  // real particles (the particle values carry a row-to-row oscillation of about 15 % near the
+  // surface at this coarse spacing, measured), against -rho g depth with the depth from the
+  // surface at 20.4 m, below the first two rows
+  const double rho = ms.materials[kSoil].rho, g = 9.81;
+  const CubicSpline<2>& K = m->kernel;
+  int checked = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = Q.x[0][i], depth = 20.4 - Q.x[1][i];
+    if (x > 10.0 || depth < 2.5) continue;
+    double sw = 0.0, ss = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double r = std::hypot(Q.x[0][j] - x, Q.x[1][j] - Q.x[1][i]);
+      if (r >= K.support()) continue;
+      const double w = K.W(r) * Q.V[j];
+      sw += w;
+      ss += w * (F.state[j].sig[1] - F.Sr[j] * F.pl[j]);
+    }
+    const double d_avg = depth;  // the average of a linear field is exact on the lattice
+    worst = std::max(worst, std::abs(ss / sw + rho * g * d_avg) / (rho * g * d_avg));
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_LT(worst, 0.08) << "largest relative error of sigma_yy against rho g depth";
+}
+
+TEST(Slope, MacroStepsHoldTheSurfaceAtFiveDegreesAndPondIt) {
+  SceneOverrides o;
+  o.end_s = 6.0;
+  auto m = build(tiny(), o);
+  const int kRock = material(*m, "rock");
+  ASSERT_GE(kRock, 0);
+  ASSERT_GT(m->n_free_surface, 30u);
+  RunOptions ro;
+  ro.progress = false;
+  const RunResult r = run(*m, ro);
+  EXPECT_GT(r.coupled.at("gravity_loading_steps").get<long>(), 100);
+  EXPECT_GE(r.steps, 3);
+  const Particles<2>& P = m->P();
+  const MechFields& F = m->mech->fields();
+  std::size_t surface = 0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    ASSERT_TRUE(std::isfinite(P.T[i]) && std::isfinite(m->hydro->pl[i]) &&
+                std::isfinite(F.u[0][i]) && std::isfinite(F.u[1][i]) && F.state[i].sig.allFinite())
+        << "particle " << i;
+    if (P.fixed_T[i]) {
+      ++surface;
+      EXPECT_NEAR(P.T[i] - 273.15, 5.0, 1e-12);
+      EXPECT_NEAR(m->hydro->pl[i], 0.0, 1e-9);  // thawed surface: ponded at head 0
+    } else {
+      EXPECT_LT(P.T[i] - 273.15, 5.0 + 1e-9);
+    }
+    if (P.material[i] == kRock) {
+      EXPECT_EQ(F.status[i], std::uint8_t(Status::elastic));
+      EXPECT_EQ(F.state[i].eq_p, 0.0);
+    }
+  }
+  EXPECT_EQ(surface, m->n_free_surface);
+  // the heat reaches below the surface in 6 s at the accelerated conductivity
+  double T_max_inner = -INFINITY;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    if (!P.fixed_T[i]) T_max_inner = std::max(T_max_inner, P.T[i] - 273.15);
+  EXPECT_GT(T_max_inner, -5.0 + 1e-3);
+  // displacements stay small in a few macro steps after the stage
+  double umax = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    umax = std::max(umax, std::hypot(F.u[0][i], F.u[1][i]));
+  EXPECT_LT(umax, 0.1);
+}
+
+TEST(Slope, BadKeysNameFileKeyAndExpectation) {
+  json j = tiny();
+  j["mechanical"]["damping"]["materials"] = {"granite"};
+  expect_rejected(j, "mechanical.damping.materials");
+  j = tiny();
+  j["mechanical"]["gravity_loading"]["p0_reset"] = {{"OCR", 0.5}};
+  expect_rejected(j, "mechanical.gravity_loading.p0_reset.OCR");
+  j = tiny();
+  j["mechanical"]["gravity_loading"]["p0_reset"] = {{"p0_min_Pa", 1e4}};
+  expect_rejected(j, "mechanical.gravity_loading.p0_reset.OCR");
+  j = tiny();
+  j["mechanical"]["materials"]["rock"] = {
+      {"model", "elastic"}, {"E_Pa", 1e8}, {"nu", 0.3}, {"plastic", false}};
+  expect_rejected(j, "mechanical.materials.rock.plastic");
+  j = tiny();
+  j["hydraulic"]["ponding"] = {{"surface", true}, {"boundary", "left"}};
+  expect_rejected(j, "hydraulic.ponding.boundary");
+  j = tiny();
+  j.erase("thermal");
+  expect_rejected(j, "hydraulic.ponding.surface");
+  j = tiny();
+  j["materials"]["soil"]["conductivity_factor"] = 0.0;
+  expect_rejected(j, "materials.soil.conductivity_factor");
+}
