@@ -233,9 +233,6 @@ RunResult run(Model& m, const RunOptions& o) {
 
   m.heat->properties();
   res.energy_initial = total_enthalpy(m);
-  out.profiles(0.0);
-  out.probes(0.0);
-  out.vtu(0.0);
 
   struct Kept {
     std::size_t profile;
@@ -245,6 +242,12 @@ RunResult run(Model& m, const RunOptions& o) {
   std::vector<Kept> kept;
   HydraulicComparison hcmp;
   ConsolidationComparison ccmp(m);
+  if (o.restart.empty()) {  // a restarted run writes from its restart time on
+    out.profiles(0.0);
+    out.probes(0.0);
+    out.vtu(0.0);
+    ccmp.record_probes(m, 0.0);
+  }
   const auto t0 = Clock::now();
   auto last_progress = t0;
   auto on_event = [&](std::size_t k, double t) {
@@ -266,7 +269,10 @@ RunResult run(Model& m, const RunOptions& o) {
         kept.push_back({p, t, std::move(T)});
       }
     }
-    if (f & 2) out.probes(t);
+    if (f & 2) {
+      out.probes(t);
+      ccmp.record_probes(m, t);
+    }
     if (f & 5) out.vtu(t);
   };
   auto progress = [&](double t, long steps) {
@@ -276,13 +282,15 @@ RunResult run(Model& m, const RunOptions& o) {
     if (el < 3.0 || std::chrono::duration<double>(now - last_progress).count() < 2.0) return;
     last_progress = now;
     const double eta = t > 0 ? el * (s.end_s - t) / t : 0.0;
+    const bool hours = s.end_s > 7200.0;  // long runs report simulated hours
     std::fprintf(stderr,
-                 "\rsph %s: t = %.4g / %.4g s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
-                 s.name.c_str(), t, s.end_s, steps, double(steps) * m.P().n_real / el, eta);
+                 "\rsph %s: t = %.4g / %.4g %s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
+                 s.name.c_str(), hours ? t / 3600.0 : t, hours ? s.end_s / 3600.0 : s.end_s,
+                 hours ? "h" : "s", steps, double(steps) * m.P().n_real / el, eta);
   };
 
   if (m.mech) {
-    run_coupled(m, ev.times, on_event, progress, res);
+    run_coupled(m, ev.times, on_event, progress, res, o);
   } else if (s.hydraulic) {
     run_rigid_thm(m, ev.times, on_event, progress, res);
   } else if (s.integrator == "cvode") {
@@ -408,6 +416,10 @@ RunResult run(Model& m, const RunOptions& o) {
                                 dir.string() + " > /dev/null 2>&1";
         if (std::system(cmd.c_str()) != 0)
           std::fprintf(stderr, "note: plot_profiles.py failed (matplotlib?); no figures written\n");
+        const std::string cc = py + " " + CASMF_SPH_SCRIPTS_DIR + "/plot_consolidation.py " +
+                               dir.string() + " > /dev/null 2>&1";
+        if (ccmp.active() && std::system(cc.c_str()) != 0)
+          std::fprintf(stderr, "note: plot_consolidation.py failed; no consolidation.png\n");
       }
     }
   }

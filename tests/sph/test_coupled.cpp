@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include "casmf/io/input_error.hpp"
@@ -138,4 +140,107 @@ TEST(CoupledScene, BadKeysAreNamed) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("coupling"), std::string::npos);
   }
+}
+
+TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
+  json j = column_at(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02, 0.04}, 5.243);
+  const double t_end = j["time"]["end_s"].get<double>();
+  j["coupling"]["checkpoint_interval_s"] = 0.5 * t_end;
+  j["coupling"]["adaptive_scaling"] = {{"v_rms_m_s", 1e-9}, {"quiet_steps", 3}};
+  j["coupling"]["time_scaling_max"] = 2.0;
+  const std::string base = ::testing::TempDir() + "casmf_restart";
+  std::filesystem::remove_all(base);
+  const Scene s = scene_from_json(j, data("scenes/thermoelastic_consolidation.json"), {});
+  auto fields = [](const Model& m) {
+    std::vector<double> v = m.hydro->pl;
+    for (double x : m.mech->fields().u[1]) v.push_back(x);
+    for (const auto& st : m.mech->fields().state) v.push_back(st.sig[1]);
+    for (double x : m.P().T) v.push_back(x);
+    return v;
+  };
+  auto a = build_model(s);
+  RunOptions o;
+  o.progress = false;
+  o.out_dir = base + "/a";
+  const RunResult ra = run(*a, o);
+  std::vector<std::filesystem::path> ckpts;
+  for (const auto& e : std::filesystem::directory_iterator(base + "/a/checkpoints"))
+    ckpts.push_back(e.path());
+  std::sort(ckpts.begin(), ckpts.end());
+  ASSERT_GE(ckpts.size(), 1u);
+  auto b = build_model(s);
+  o.out_dir = base + "/b";
+  o.restart = ckpts.front().string();
+  const RunResult rb = run(*b, o);
+  EXPECT_EQ(ra.steps, rb.steps);
+  const std::vector<double> fa = fields(*a), fb = fields(*b);
+  ASSERT_EQ(fa.size(), fb.size());
+  std::size_t differ = 0, first = fa.size();
+  for (std::size_t i = 0; i < fa.size(); ++i)
+    if (fa[i] != fb[i]) ++differ, first = std::min(first, i);
+  EXPECT_EQ(differ, 0u) << "first at " << first << " of " << fa.size() << ": "
+                        << (first < fa.size() ? fa[first] - fb[first] : 0.0);
+  // the automatic time scaling grew before the checkpoint and carries across it
+  EXPECT_GT(ra.summary["coupled"]["time_scaling"]["max"].get<double>(), 1.0);
+  // a corrupted checkpoint is refused with its name
+  {
+    std::fstream f(ckpts.front(), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x7f');
+  }
+  auto c = build_model(s);
+  o.out_dir = base + "/c";
+  EXPECT_THROW(run(*c, o), InputError);
+}
+
+// A saturated elastic column under gravity with a hydrostatic pore pressure (water table at the
+// drained top, impermeable bottom): after the gravity-loading stage it stays at rest and the
+// pore pressure stays hydrostatic.
+TEST(CoupledColumn, HydrostaticColumnStaysAtRest) {
+  const double L = 3.0, dx = 0.1, gw = 1000.0 * 9.81;
+  const json j = {
+      {"dx_m", dx},
+      {"physics", {"hydraulic", "mechanical"}},
+      {"materials", {{"soil", {{"rho_c_J_m3K", 1e6}, {"lambda_W_mK", 1.0}, {"porosity", 0.3}}}}},
+      {"bodies", {{{"name", "col"}, {"rectangle_m", {0.0, 0.0, 0.6, L}}, {"material", "soil"}}}},
+      {"boundaries",
+       {{{"name", "top"}, {"side", "y_max"}, {"condition", "zero_flux"}},
+        {{"name", "bottom"}, {"side", "y_min"}, {"condition", "zero_flux"}},
+        {{"name", "left"}, {"side", "x_min"}, {"condition", "zero_flux"}},
+        {{"name", "right"}, {"side", "x_max"}, {"condition", "zero_flux"}}}},
+      {"hydraulic",
+       {{"integrator", "explicit"},
+        {"Kl_Pa", 1e8},
+        {"negative_pressure_stabilisation", false},
+        {"materials", {{"soil", {{"k_m_s", 1e-5}}}}},
+        {"boundaries",
+         {{{"boundary", "top"}, {"type", "drained"}, {"pl_Pa", 0.0}},
+          {{"boundary", "bottom"}, {"type", "impermeable"}}}},
+        {"initial", {{"water_table_m", L}}}}},
+      {"mechanical",
+       {{"materials",
+         {{"soil", {{"model", "elastic"}, {"E_Pa", 2e7}, {"nu", 0.3}, {"rho_kg_m3", 2000.0}}}}},
+        {"gravity_m_s2", {0.0, -9.81}},
+        {"damping", {{"eta", 0.01}}},
+        {"gravity_loading", {{"eta", 0.1}, {"ke_tolerance", 1e-6}}},
+        {"walls",
+         {{{"body", "col"}, {"side", "x_min"}, {"type", "free_slip"}},
+          {{"body", "col"}, {"side", "x_max"}, {"type", "free_slip"}},
+          {{"body", "col"}, {"side", "y_min"}, {"type", "no_slip"}}}}}},
+      {"initial", {{"T_C", 10.0}}},
+      {"time", {{"end_s", 1.0}, {"output_times_s", {1.0}}, {"vtu_interval_s", 0.0}}}};
+  auto m = build_model(scene_from_json(j, data("scenes/hydrostatic_column.json"), {}));
+  RunOptions o;
+  o.progress = false;
+  const RunResult r = run(*m, o);
+  EXPECT_GT(r.summary["coupled"]["gravity_loading_steps"].get<long>(), 10);
+  const auto& P = m->P();
+  const MechFields& F = m->mech->fields();
+  double v_max = 0.0, e_pl = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    v_max = std::max(v_max, std::hypot(F.v[0][i], F.v[1][i]));
+    e_pl = std::max(e_pl, std::abs(m->hydro->pl[i] - gw * (L - P.x[1][i])));
+  }
+  EXPECT_LT(v_max, 1e-4);            // m/s, against a free-fall speed of ~3 m/s over the column
+  EXPECT_LT(e_pl / (gw * L), 0.01);  // hydrostatic within 1 %
 }

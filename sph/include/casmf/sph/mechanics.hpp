@@ -28,6 +28,8 @@
 namespace casmf::sph {
 
 struct Model;
+class CheckpointWriter;
+class CheckpointReader;
 
 // ---- scene keys (the "mechanical" object) ----
 
@@ -148,8 +150,11 @@ class Mechanics {
  public:
   // Adds the wall and driven particles to m's particles and allocates the fields.
   explicit Mechanics(Model& m);
-  double stable_dt() const;  // C_CFL h / c_max
-  void step(double dt);      // one leap-frog step
+  double stable_dt() const;  // C_CFL h / c with c^2 = c_max^2 + K_w / rho_min
+  // Explicit compressible pore water stiffens the fast (undrained) waves: the P-wave modulus
+  // gains K_w = Kl / n (Biot, incompressible grains), set by the coupled loop.
+  void set_pore_modulus(double Kw) { Kw_ = Kw; }
+  void step(double dt);  // one leap-frog step
   const MechFields& fields() const { return F_; }
   MechFields& fields() { return F_; }
   const MechTimers& timers() const { return T_; }
@@ -170,6 +175,10 @@ class Mechanics {
   // Walls take the stress, pl, Sr and density of their partners (call after writing pl or the
   // stresses from outside).
   void copy_partner_stress();
+  // Everything a step needs (mechanics_checkpoint.cpp); load rebuilds the neighbour list from
+  // the positions it was built at, so a restarted run repeats the uninterrupted one bit for bit.
+  void save(CheckpointWriter& w) const;
+  void load(const CheckpointReader& r);
 
  private:
   void velocity_gradient_and_stress(double dt);
@@ -191,6 +200,7 @@ class Mechanics {
   std::vector<int> body_;
   std::size_t p0_outside_ = 0, p0_reset_ = 0;
   void reset_p0();
+  double Kw_ = 0.0, rho_min_ = INFINITY;
 };
 
 struct MechRunResult {
