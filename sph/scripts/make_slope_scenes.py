@@ -116,7 +116,14 @@ def scene(soil, variant):
                                 "elastic": True,
                                 "p0_reset": {"OCR": 2.1, "p0_min_Pa": 10000.0}},
             "walls": walls},
-        "coupling": {"dt_h_max_s": dt_h_max, "mechanical_steps": nm, "time_scaling_max": smax},
+        # failure: the mid-slope surface probe moving faster than 0.36 m/h (arrest below
+        # 0.036 m/h); the time scaling halves when the mechanics' rms speed passes 0.05 m/s
+        # (its own clock) and grows back after 20 quiet macro steps, never below 10
+        "coupling": {"dt_h_max_s": dt_h_max, "mechanical_steps": nm, "time_scaling_max": smax,
+                     "time_scaling_min": 10.0,
+                     "adaptive_scaling": {"v_rms_m_s": 0.05, "grow": 1.5, "quiet_steps": 20},
+                     "failure": {"probe": "Middle", "rate_m_s": 1e-4, "arrest_rate_m_s": 1e-5},
+                     "checkpoint_interval_s": 36000.0 if variant == "full" else 600.0},
         "time": {"end_s": end, "output_times_s": outs, "probe_interval_s": probe_dt},
         "outputs": {"probes": probes(dx)},
     }
