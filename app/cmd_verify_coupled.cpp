@@ -1,14 +1,21 @@
 // `casmf verify` / `casmf reproduce` cases of the coupled THM solver: Terzaghi (explicit pore
 // water with an artificial Kl, and TPI with incompressible water) and the thermo-elastic
 // consolidation of the paper's 5.4, against their closed forms (docs/consolidation-references.md).
-// Full: the scenes as given (Tv up to 2, 2 and 10); quick: up to Tv = 0.5 at dx = 0.1 m.
+// Full: the scenes as given (Tv up to 2, 2 and 10; the thermo-elastic one at dx = 0.1 m);
+// quick: up to Tv = 0.5 at dx = 0.1 m.
+#include <cmath>
 #include <filesystem>
 
+#include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
 
 namespace casmf::cli {
 namespace {
+
+bool m_thermo(const char* name) {
+  return std::string(name) == "thermoelastic_consolidation";
+}
 
 std::vector<CaseRow> sph_coupled(const std::string& out_dir, bool quick) {
   std::vector<CaseRow> rows;
@@ -22,6 +29,8 @@ std::vector<CaseRow> sph_coupled(const std::string& out_dir, bool quick) {
     if (quick) {
       o.dx = 0.1;
       o.end_s = 0.5 * 49.0 / sp.c_v;
+    } else if (m_thermo(sp.name)) {
+      o.dx = 0.1;  // the scene's dx 0.05 to Tv = 10 takes about 40 min: `casmf sph` runs it
     }
     auto m = sph::build_model(
         sph::load_scene(data_dir() + "/scenes/" + std::string(sp.name) + ".json", o));
@@ -51,7 +60,41 @@ std::vector<CaseRow> sph_coupled(const std::string& out_dir, bool quick) {
   return rows;
 }
 
+// The quick thaw slopes (paper 5.5, qualitative): each run's figures and the failure monitor.
+// There is no reference; a row passes when the run completes, and reports the largest surface
+// displacement (m) with the failure time in its note.
+std::vector<CaseRow> sph_slopes(const std::string& out_dir, bool /*quick*/) {
+  std::vector<CaseRow> rows;
+  for (const char* name : {"slope_clay_quick", "slope_sand_quick"}) {
+    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json"));
+    sph::RunOptions ro;
+    ro.progress = false;
+    ro.figures = true;
+    ro.out_dir = (std::filesystem::path(out_dir) / name).string();
+    const sph::RunResult r = sph::run(*m, ro);
+    double u_max = 0.0;
+    const auto& F = m->mech->fields();
+    for (std::size_t i = 0; i < m->P().n_real; ++i)
+      u_max = std::max(u_max, std::hypot(F.u[0][i], F.u[1][i]));
+    const auto& f = r.summary.at("coupled").at("failure");
+    CaseRow row;
+    row.name = std::string("sph: ") + name + " largest |u| (m)";
+    row.error = u_max;
+    row.tolerance = NAN;
+    row.seconds = r.wall_s;
+    row.pass = true;
+    row.note = "qualitative; failure at " +
+               (f.at("failure_time_s").is_null()
+                    ? std::string("none")
+                    : std::to_string(f.at("failure_time_s").get<double>() / 3600.0) + " h") +
+               " of " + std::to_string(m->scene.end_s / 3600.0) + " h simulated";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 const VerifyRegistrar coupled_ver({"sph_coupled", 52, sph_coupled});
+const ReproduceRegistrar slopes_rep({"sph_slopes", 53, sph_slopes});
 const ReproduceRegistrar coupled_rep({"sph_coupled", 52, sph_coupled});
 
 }  // namespace
