@@ -117,11 +117,13 @@ def scene(soil, variant):
                                 "p0_reset": {"OCR": 2.1, "p0_min_Pa": 10000.0}},
             "walls": walls},
         # failure: the mid-slope surface probe moving faster than 0.36 m/h (arrest below
-        # 0.036 m/h); the time scaling halves when the mechanics' rms speed passes 0.05 m/s
-        # (its own clock) and grows back after 20 quiet macro steps, never below 10
+        # 0.036 m/h); the time scaling halves when the mechanics' rms speed passes 1 m/s on its
+        # own clock (about 1 % of the solid wave speed: the thaw settlement of the quick clay
+        # scene runs at 0.2 m/s there, and 0.05 m/s held S at its floor throughout) and grows
+        # back after 20 quiet macro steps, never below 10
         "coupling": {"dt_h_max_s": dt_h_max, "mechanical_steps": nm, "time_scaling_max": smax,
                      "time_scaling_min": 10.0,
-                     "adaptive_scaling": {"v_rms_m_s": 0.05, "grow": 1.5, "quiet_steps": 20},
+                     "adaptive_scaling": {"v_rms_m_s": 1.0, "grow": 1.5, "quiet_steps": 20},
                      "failure": {"probe": "Middle", "rate_m_s": 1e-4, "arrest_rate_m_s": 1e-5},
                      "checkpoint_interval_s": 36000.0 if variant == "full" else 600.0},
         "time": {"end_s": end, "output_times_s": outs, "probe_interval_s": probe_dt},
