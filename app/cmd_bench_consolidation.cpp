@@ -19,6 +19,7 @@
 #include "casmf/sph/consolidation_reference.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
+#include "coupled_split.hpp"
 
 namespace casmf::cli {
 namespace {
@@ -53,7 +54,7 @@ json read_json(const std::string& path) {
   return json::parse(f, nullptr, true, true);
 }
 
-struct Row {
+struct Row : CoupledSplit {
   std::string variant;
   double dx = 0.0;
   std::size_t particles = 0;
@@ -61,8 +62,6 @@ struct Row {
   double S_max = 0.0, wall = 0.0;
   double e_pl = 0.0, e_uy = 0.0, e_T = NAN;
   std::vector<double> pl_at, uy_at;  // per output time (Tv 0.1, 0.5, 1)
-  double heat = 0, water = 0, mechanics = 0, geometry = 0;
-  double m_nbr = 0, m_grad = 0, m_const = 0, m_mom = 0, m_upd = 0;
 };
 
 Row run_one(const Variant& v, double dx) {
@@ -79,8 +78,6 @@ Row run_one(const Variant& v, double dx) {
   const sph::RunResult r = sph::run(*m, ro);
   const json& c = r.coupled;
   const json& e = r.summary.at("consolidation_reference");
-  const json& ts = c.at("time_s");
-  const json& ms = ts.at("mechanics_split");
   Row w;
   w.variant = v.name;
   w.dx = dx;
@@ -96,15 +93,7 @@ Row run_one(const Variant& v, double dx) {
     w.pl_at.push_back(x.at("e_pl").get<double>());
     w.uy_at.push_back(x.at("e_uy").get<double>());
   }
-  w.heat = ts.at("heat").get<double>();
-  w.water = ts.at("water").get<double>();
-  w.mechanics = ts.at("mechanics").get<double>();
-  w.geometry = ts.at("geometry").get<double>();
-  w.m_nbr = ms.at("neighbours").get<double>();
-  w.m_grad = ms.at("velocity_gradient").get<double>();
-  w.m_const = ms.at("constitutive").get<double>();
-  w.m_mom = ms.at("momentum").get<double>();
-  w.m_upd = ms.at("update").get<double>();
+  w.read(c);
   return w;
 }
 

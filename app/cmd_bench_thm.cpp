@@ -23,6 +23,7 @@
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
+#include "coupled_split.hpp"
 
 namespace casmf::cli {
 namespace {
@@ -73,14 +74,12 @@ json thm_block(int n, double end_s) {
       {"time", {{"end_s", end_s}, {"vtu_interval_s", 0.0}}}};
 }
 
-struct Rate {
+struct Rate : CoupledSplit {
   int n = 0, threads = 0;
   std::size_t particles = 0, solid = 0, thawed = 0;
   std::size_t plastic = 0, substepped = 0;  // CASM-F status of the last mechanical step
   long macro = 0, mech = 0;
   double loop = 0, wall = 0, rate = 0;
-  double heat = 0, water = 0, mechanics = 0, geometry = 0;
-  double m_nbr = 0, m_grad = 0, m_const = 0, m_mom = 0, m_upd = 0;
 };
 
 Rate measure(int n, int threads, long steps) {
@@ -100,8 +99,6 @@ Rate measure(int n, int threads, long steps) {
   ro.progress = false;
   const sph::RunResult r = sph::run(*m, ro);
   const json& c = r.coupled;
-  const json& ts = c.at("time_s");
-  const json& ms = ts.at("mechanics_split");
   Rate w;
   w.n = n;
   w.threads = threads;
@@ -116,15 +113,7 @@ Rate measure(int n, int threads, long steps) {
   }
   w.macro = c.at("macro_steps").get<long>();
   w.mech = c.at("mechanical_steps").get<long>();
-  w.heat = ts.at("heat").get<double>();
-  w.water = ts.at("water").get<double>();
-  w.mechanics = ts.at("mechanics").get<double>();
-  w.geometry = ts.at("geometry").get<double>();
-  w.m_nbr = ms.at("neighbours").get<double>();
-  w.m_grad = ms.at("velocity_gradient").get<double>();
-  w.m_const = ms.at("constitutive").get<double>();
-  w.m_mom = ms.at("momentum").get<double>();
-  w.m_upd = ms.at("update").get<double>();
+  w.read(c);
   w.loop = w.heat + w.water + w.mechanics + w.geometry;
   w.wall = r.wall_s;
   w.rate = w.loop > 0 ? double(w.macro) * double(w.particles) / w.loop : 0.0;

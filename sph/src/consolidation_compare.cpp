@@ -97,44 +97,49 @@ double ConsolidationComparison::ref_T(double y, double t) const {
   return thermo_ ? T0_C_ + thermo_->theta(y - y0_, t) : T0_C_;
 }
 
-void ConsolidationComparison::sample(const Model& m, double t, double x, double y, Row& r) const {
+ConsolidationComparison::Fields ConsolidationComparison::fields(const Model& m) const {
   const Particles<2>& P = m.P();
   const MechFields& F = m.mech->fields();
-  std::vector<double> uy(P.size(), 0.0), T(P.size());
+  Fields f{std::vector<double>(P.size(), 0.0), std::vector<double>(P.size())};
   for (std::size_t i = 0; i < P.size(); ++i) {
+    // mirrors carry their source's displacement, dummies none
     const std::int64_t j = i < P.n_real                ? std::int64_t(i)
                            : P.kind[i] == Kind::mirror ? P.source[i]
                                                        : -1;
-    if (j >= 0) uy[i] = F.u[1][std::size_t(j)];
-    T[i] = P.T[i] - kZeroCelsius;
+    if (j >= 0) f.uy[i] = F.u[1][std::size_t(j)];
+    f.T[i] = P.T[i] - kZeroCelsius;
   }
-  r = {t,
-       y,
-       interpolate(m, m.hydro->pl, x, y),
-       ref_pl(y, t),
-       interpolate(m, uy, x, y),
-       ref_uy(y, t),
-       interpolate(m, T, x, y),
-       ref_T(y, t)};
+  return f;
+}
+
+ConsolidationComparison::Row ConsolidationComparison::sample(const Model& m, const Fields& f,
+                                                             double t, double x, double y) const {
+  return {t,
+          y,
+          interpolate(m, m.hydro->pl, x, y),
+          ref_pl(y, t),
+          interpolate(m, f.uy, x, y),
+          ref_uy(y, t),
+          interpolate(m, f.T, x, y),
+          ref_T(y, t)};
 }
 
 void ConsolidationComparison::record(const Model& m, double t) {
   if (!active_ || t <= 0.0) return;
+  const Fields f = fields(m);
   const ProfileSpec& ps = m.scene.profiles[profile_index_];
   for (int k = 0; k < ps.points; ++k) {
-    const double f = ps.points > 1 ? double(k) / (ps.points - 1) : 0.0;
-    Row r;
-    sample(m, t, ps.from[0] + f * (ps.to[0] - ps.from[0]), ps.from[1] + f * (ps.to[1] - ps.from[1]),
-           r);
-    rows_.push_back(r);
+    const double a = ps.points > 1 ? double(k) / (ps.points - 1) : 0.0;
+    rows_.push_back(sample(m, f, t, ps.from[0] + a * (ps.to[0] - ps.from[0]),
+                           ps.from[1] + a * (ps.to[1] - ps.from[1])));
   }
 }
 
 void ConsolidationComparison::record_probes(const Model& m, double t) {
   if (!active_) return;
+  const Fields f = fields(m);
   for (const ProbeSpec& p : m.scene.probes) {
-    Row r;
-    sample(m, t, p.at[0], p.at[1], r);
+    Row r = sample(m, f, t, p.at[0], p.at[1]);
     if (t <= 0.0) r.pl_ref = r.pl;  // the closed form's t = 0+ is the drained state at the top
     probe_rows_.emplace_back(p.name, r);
   }

@@ -36,7 +36,11 @@ class ConsolidationComparison {
   struct Row {
     double t, y, pl, pl_ref, uy, uy_ref, T, T_ref;
   };
-  void sample(const Model& m, double t, double x, double y, Row& r) const;
+  struct Fields {
+    std::vector<double> uy, T;  // on the heat/water particle set, for interpolation
+  };
+  Fields fields(const Model& m) const;  // once per record, not per point
+  Row sample(const Model& m, const Fields& f, double t, double x, double y) const;
   std::vector<Row> rows_;
   std::vector<std::pair<std::string, Row>> probe_rows_;
 };

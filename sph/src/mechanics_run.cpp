@@ -29,9 +29,7 @@ std::string vtu_text(const Model& m, const Mechanics& mech) {
   const std::size_t N = P.size();
   std::ostringstream o;
   o.precision(10);
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-       "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
-    << N << "\" NumberOfCells=\"" << N << "\">\n<PointData>\n";
+  vtu_header(o, N);
   auto field = [&](const char* name, auto&& f) {
     o << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < N; ++i) o << f(i) << "\n";

@@ -8,6 +8,12 @@
 
 namespace casmf::sph {
 
+void vtu_header(std::ostream& o, std::size_t N) {
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
+       "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
+    << N << "\" NumberOfCells=\"" << N << "\">\n<PointData>\n";
+}
+
 void vtu_points_and_cells(std::ostream& o, const std::vector<double>& x,
                           const std::vector<double>& y, std::size_t N) {
   for (std::size_t i = 0; i < N; ++i) o << x[i] << " " << y[i] << " 0\n";
@@ -28,9 +34,7 @@ void OutputWriter::vtu(double t) {
   const std::size_t N = P.size();
   std::ostringstream o;
   o.precision(10);
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
-       "byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\""
-    << N << "\" NumberOfCells=\"" << N << "\">\n<PointData>\n";
+  vtu_header(o, N);
   for (std::size_t f = 0; f < fields_.size(); ++f) {
     o << "<DataArray type=\"Float64\" Name=\"" << fields_[f] << "\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < N; ++i) o << v[f][i] << "\n";

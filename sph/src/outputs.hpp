@@ -8,6 +8,8 @@
 
 namespace casmf::sph {
 
+// The opening of a VTU file of N vertex cells, up to and including <PointData>.
+void vtu_header(std::ostream& o, std::size_t N);
 // The Points and Cells sections (one vertex cell per particle) and the closing tags of a VTU
 // file whose PointData the caller has written.
 void vtu_points_and_cells(std::ostream& o, const std::vector<double>& x,
