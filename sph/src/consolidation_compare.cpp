@@ -70,6 +70,7 @@ ConsolidationComparison::ConsolidationComparison(const Model& m) {
     t.lambda = hm.law.a;
     t.C = hm.rho_c;
     t.beta = mm.alpha_T;
+    t.Kl = hs.Kl;
     t.dT0 = T_top - s.T0_C;
     thermo_ = std::make_unique<Thermoelastic>(t);
     thermal_ = true;

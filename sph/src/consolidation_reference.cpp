@@ -115,6 +115,8 @@ Thermoelastic::Thermoelastic(const ThermoelasticSpec& s) : s_(s) {
     throw std::invalid_argument("thermo-elastic reference: need lambda and C > 0");
   M_ = constrained_modulus(s.E, s.nu);
   K_ = bulk_modulus(s.E, s.nu);
+  const bool rigid_water = s.Kl == 0.0 || std::isinf(s.Kl);
+  S_ = 1.0 / M_ + (rigid_water ? 0.0 : s.n / s.Kl);
 }
 
 UnitColumn Thermoelastic::coupling(double zeta, double t) const {
@@ -143,19 +145,19 @@ double Thermoelastic::theta(double y, double t) const {
 
 double Thermoelastic::pl(double y, double t) const {
   const double zeta = 1.0 - y / s_.L;
-  if (t <= 0.0) return zeta > 0.0 ? s_.q : 0.0;
-  return s_.q * unit_column(zeta, Tv(t)).f - K_ * s_.beta * s_.dT0 * coupling(zeta, t).f;
+  if (t <= 0.0) return zeta > 0.0 ? B() * s_.q : 0.0;
+  return B() * (s_.q * unit_column(zeta, Tv(t)).f - K_ * s_.beta * s_.dT0 * coupling(zeta, t).f);
 }
 
 double Thermoelastic::uy(double y, double t) const {
   // eps_yy = (pl - q + K beta theta) / M integrated up from the fixed bottom, each term in
   // closed form: int_0^y pl = L (q F_c - K beta dT0 C_F), int_0^y theta = dT0 L (1 - zeta - F_k).
-  if (t <= 0.0) return 0.0;
+  if (t <= 0.0) return -(1.0 - B()) * s_.q * y / M_;  // the undrained step at t = 0+
   const double zeta = 1.0 - y / s_.L, L2 = s_.L * s_.L;
   const double Fc = unit_column(zeta, Tv(t)).F;
   const double Fk = unit_column(zeta, kappa() * t / L2).F;
   const double Kb = K_ * s_.beta * s_.dT0;
-  const double pl_int = s_.L * (s_.q * Fc - Kb * coupling(zeta, t).F);
+  const double pl_int = B() * s_.L * (s_.q * Fc - Kb * coupling(zeta, t).F);
   const double theta_int = s_.L * (1.0 - zeta - Fk);
   return (pl_int - s_.q * y + Kb * theta_int) / M_;
 }

@@ -12,20 +12,26 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (!root.has("hydraulic"))
     root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
   const JsonReader r = root.object("hydraulic");
-  r.only({"elevation_head", "integrator",
-          "alpha",          "sweeps",
-          "tpi_storage",    "Kl_Pa",
-          "g_m_s2",         "rho_l_kg_m3",
-          "Cs_u_1_Pa",      "negative_pressure_stabilisation",
-          "dT_tol_K",       "thaw_front_impermeable",
-          "shepard_every",  "cfl",
-          "dt_max_s",       "materials",
-          "boundaries",     "ponding",
-          "initial",        "reference"});
+  r.only({"elevation_head",  "integrator",
+          "alpha",           "sweeps",
+          "tpi_storage",     "Kl_Pa",
+          "g_m_s2",          "rho_l_kg_m3",
+          "Cs_u_1_Pa",       "negative_pressure_stabilisation",
+          "dT_tol_K",        "thaw_front_impermeable",
+          "shepard_every",   "cfl",
+          "dt_max_s",        "materials",
+          "boundaries",      "ponding",
+          "initial",         "reference",
+          "linear_tolerance"});
   HydraulicSpec h;
-  h.integrator = r.string("integrator", "\"tpi\" or \"explicit\"", "tpi");
-  if (h.integrator != "tpi" && h.integrator != "explicit")
-    r.fail("integrator", "expected \"tpi\" or \"explicit\", got \"" + h.integrator + "\"");
+  h.integrator = r.string("integrator", "\"tpi\", \"explicit\" or \"implicit\"", "tpi");
+  if (h.integrator != "tpi" && h.integrator != "explicit" && h.integrator != "implicit")
+    r.fail("integrator",
+           "expected \"tpi\", \"explicit\" or \"implicit\", got \"" + h.integrator + "\"");
+  h.linear_tolerance =
+      r.number("linear_tolerance", "the relative residual of the implicit solve (-)", 1e-10);
+  if (!(h.linear_tolerance > 0.0 && h.linear_tolerance < 1e-2))
+    r.fail("linear_tolerance", "expected 0 < tolerance < 1e-2 (relative residual)");
   h.alpha = r.number("alpha", "the TPI factor alpha (-)", 0.5);
   if (!(h.alpha >= 0.0 && h.alpha <= 1.0)) r.fail("alpha", "expected 0 <= alpha <= 1 (-)");
   h.sweeps = r.integer("sweeps", "TPI sweeps per step (>= 1)", 1);
@@ -38,6 +44,7 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (r.has("Kl_Pa") && !(h.Kl > 0.0)) r.fail("Kl_Pa", "expected Kl > 0 (Pa)");
   if (h.integrator == "explicit" && !(h.Kl > 0.0))
     r.fail("Kl_Pa", "missing: the explicit integrator needs a water bulk modulus (Pa)");
+
   h.g = r.number("g_m_s2", "the gravity (m/s^2)", 9.81);
   if (!(h.g >= 0.0)) r.fail("g_m_s2", "expected g >= 0 (m/s^2)");
   h.rho_l = r.number("rho_l_kg_m3", "the water density (kg/m^3)", 1000.0);

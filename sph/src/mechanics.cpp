@@ -344,6 +344,7 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
     spin[i] = 0.5 * (Gv[0][1] - Gv[1][0]) * dt;  // omega_xy dt
     F_.div_v[i] = Gv[0][0] + Gv[1][1];
     F_.ev_acc[i] += e[0] + e[1];
+    if (undrained_ && i < undrained_->size()) F_.pl[i] -= (*undrained_)[i] * (e[0] + e[1]);
   }
   const double t1 = omp_get_wtime();
   T_.gradient += t1 - t0;

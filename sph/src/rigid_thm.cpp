@@ -81,7 +81,7 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
   HydraulicKernel& W = *m.hydro;
   const HydraulicSpec& hs = *m.scene.hydraulic;
   const std::size_t n = P.n_real;
-  const bool tpi = hs.integrator == "tpi";
+  const std::string& wint = hs.integrator;
   std::vector<double> r, Sr_old;
   std::vector<std::uint8_t> frozen_old;
   double t = 0.0;
@@ -100,7 +100,7 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
         if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / H.C_app[i]);
       if (rmax > 0.0) dt = std::min(dt, L.max_dT_K / rmax);
     }
-    if (!tpi) dt = std::min(dt, W.explicit_limit(m.h));
+    if (wint == "explicit") dt = std::min(dt, W.explicit_limit(m.h));
     if (hs.dt_max > 0.0) dt = std::min(dt, hs.dt_max);
     bool land = false;
     if (t + dt >= times[k] - 1e-12 * times[k]) {
@@ -115,8 +115,10 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
     W.update_state(P.T, H.Sr);
     W.set_phase_change(Sr_old, H.Sr, frozen_old, dt);
     const auto w0 = std::chrono::steady_clock::now();
-    if (tpi)
+    if (wint == "tpi")
       W.tpi_step(dt);
+    else if (wint == "implicit")
+      W.implicit_step(dt);
     else
       W.explicit_step(dt);
     W.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();

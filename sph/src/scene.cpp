@@ -525,6 +525,15 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   if (mechanical != r.has("mechanical"))
     r.fail("mechanical", "expected with \"mechanical\" in physics, and only then");
   if (mechanical) s.mechanical = read_mechanical_scene(r, s, mat_index);
+  if (mechanical && s.hydraulic && s.hydraulic->integrator == "implicit" &&
+      !(s.hydraulic->Kl > 0.0))
+    r.object("hydraulic")
+        .fail(
+            "Kl_Pa",
+            "missing: the implicit integrator coupled to the mechanics needs a water bulk modulus "
+            "(Pa); an incompressible pressure solved implicitly against the explicit solid's "
+            "volume "
+            "change has no bounded response and runs away (docs/sph-coupled-results.md)");
   const bool coupled = mechanical && (s.thermal || hydraulic);
   if (coupled) {
     s.coupling = read_coupling(r);

@@ -396,6 +396,14 @@ RunResult run(Model& m, const RunOptions& o) {
         {"inflow_kg_per_m", Min},
         {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
         {"reference_errors", hcmp.finish(m)}};
+    if (s.hydraulic->integrator == "implicit")
+      j["hydraulic"]["linear_solver"] = {
+          {"solves", m.hydro->linear_solves},
+          {"iterations_mean", m.hydro->linear_solves > 0 ? double(m.hydro->linear_iterations) /
+                                                               double(m.hydro->linear_solves)
+                                                         : 0.0},
+          {"direct_fallbacks", m.hydro->direct_fallbacks},
+          {"relative_residual_max", m.hydro->linear_residual_max}};
   }
   if (m.mech) j["coupled"] = res.coupled;
   if (ccmp.active()) j["consolidation_reference"] = ccmp.finish();

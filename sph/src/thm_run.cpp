@@ -98,7 +98,7 @@ void build_coupled(Model& m) {
   m.solid = std::move(s);
   m.mech = std::make_unique<Mechanics>(*m.solid);
   const Scene& sc = m.scene;
-  if (sc.hydraulic && sc.hydraulic->integrator == "explicit" && sc.hydraulic->Kl > 0.0) {
+  if (sc.hydraulic && sc.hydraulic->integrator != "tpi" && sc.hydraulic->Kl > 0.0) {
     double n_min = 1.0;
     for (const HeatMaterial& hm : sc.materials)
       if (hm.porosity > 0.0) n_min = std::min(n_min, hm.porosity);
@@ -276,7 +276,10 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   HeatKernel<2>& H = *m.heat;
   HydraulicKernel* W = m.hydro.get();
   const std::size_t n = P.n_real, Nm = F.mode.size();
-  const bool thermal = s.thermal, tpi = W && s.hydraulic->integrator == "tpi";
+  const bool thermal = s.thermal;
+  const std::string wint = W ? s.hydraulic->integrator : "";
+  const bool undrained = wint == "implicit";
+  std::vector<double> und;
   const MirrorMap mirrors = mirror_map(P, s.dx);
   std::vector<double> r, Sr_old, T_old(n), div(n, 0.0);
   std::vector<std::uint8_t> frozen_old;
@@ -324,6 +327,19 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   while (k < times.size() && times[k] <= ls.t * (1.0 + 1e-14)) ++k;  // restart: events passed
   res.steps = ls.steps;
   while (k < times.size()) {
+    // implicit water: the undrained split (the solid carries its own pore-pressure
+    // response), moduli from the state at the start of the step, the solid CFL with the stiffest
+    if (undrained) {
+      W->undrained_moduli(und);
+      double Kw = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        F.pl[i] = W->pl[i];
+        Kw = std::max(Kw, und[i]);
+      }
+      mech.copy_partner_stress();
+      mech.set_pore_modulus(Kw);
+      mech.set_undrained(&und);
+    }
     const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
     double dt = std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
     auto c0 = Clock::now();
@@ -339,7 +355,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
         if (rmax > 0.0) dt = std::min(dt, L.max_dT_K / rmax);
       }
     }
-    if (W && !tpi) dt = std::min(dt, W->explicit_limit(m.h));
+    if (wint == "explicit") dt = std::min(dt, W->explicit_limit(m.h));
     if (W && s.hydraulic->dt_max > 0.0) dt = std::min(dt, s.hydraulic->dt_max);
     bool land = false;
     if (ls.t + dt >= times[k] - 1e-12 * times[k]) {
@@ -386,9 +402,16 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     // pore water with the solid's volume change over the macro step (physical clock)
     c0 = Clock::now();
     if (W) {
-      for (std::size_t i = 0; i < n; ++i) div[i] = F.ev_acc[i] / dt;
-      if (tpi)
+      for (std::size_t i = 0; i < n; ++i) div[i] = undrained ? 0.0 : F.ev_acc[i] / dt;
+      if (undrained) {  // the flow starts from the undrained pressures of the steps
+        for (std::size_t i = 0; i < n; ++i)
+          if (!W->fixed[i]) W->pl[i] = F.pl[i];
+        W->apply_mirrors(W->pl);
+      }
+      if (wint == "tpi")
         W->tpi_step(dt);
+      else if (wint == "implicit")
+        W->implicit_step(dt);
       else
         W->explicit_step(dt);
       if (s.hydraulic->shepard_every > 0 && (ls.steps + 1) % s.hydraulic->shepard_every == 0)
@@ -457,6 +480,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     fire_events(ls.t, res.steps, times, k, on_event, progress);
   }
   res.sim_time = ls.t;
+  mech.set_undrained(nullptr);
   if (W) W->wall_s += t_water;
   const MechTimers& mt = mech.timers();
   nlohmann::json hist = nlohmann::json::array();

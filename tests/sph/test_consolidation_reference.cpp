@@ -172,22 +172,31 @@ TEST(ConsolidationTerzaghi, CompressibleWaterAgainstCrankNicolson) {
 
 namespace {
 
-// Heat and pore pressure by Crank-Nicolson, the pressure forced by -K beta dtheta over each
-// step; uy by the trapezoid rule on the strain.
+// Heat and pore pressure by Crank-Nicolson, the pressure forced by -K beta dtheta / (M S) over
+// each step (storage S = 1/M + n/Kl written here from the spec, not taken from the class);
+// uy by the trapezoid rule on the strain.
+double storage_of(const ThermoelasticSpec& s, double M) {
+  return 1.0 / M + (s.Kl > 0.0 ? s.n / s.Kl : 0.0);
+}
+
 struct CoupledFD {
   const Thermoelastic& te;
   int N;
+  double S;
   ColumnFD heat, water;
   CoupledFD(const Thermoelastic& m, int cells)
       : te(m),
         N(cells),
+        S(storage_of(m.spec(), m.M())),
         heat(m.spec().L, cells, m.kappa(), 0.0, m.spec().dT0),
-        water(m.spec().L, cells, m.c_v(), m.spec().q, 0.0) {}
+        water(m.spec().L, cells, m.spec().k / (m.spec().gamma_w * S), m.spec().q / (m.M() * S),
+              0.0) {}
   void step(double dt, double th) {
     const std::vector<double> before = heat.u();
     heat.step(dt, th);
     std::vector<double> src(N);
-    for (int i = 0; i < N; ++i) src[i] = -te.K() * te.spec().beta * (heat.u()[i] - before[i]);
+    for (int i = 0; i < N; ++i)
+      src[i] = -te.K() * te.spec().beta * (heat.u()[i] - before[i]) / (te.M() * S);
     water.step(dt, th, &src);
   }
   std::vector<double> uy() const {
@@ -203,31 +212,35 @@ struct CoupledFD {
 }  // namespace
 
 TEST(ConsolidationThermoelastic, AgainstCoupledCrankNicolson) {
-  const ThermoelasticSpec s;
-  const Thermoelastic te(s);
-  const int N = 400;
-  const double dTv = 1e-4, dt = te.time_for_Tv(dTv);
-  CoupledFD fd(te, N);
-  int done = 0;
-  for (double Tv : {0.1, 1.0, 5.0}) {
-    march(int(std::lround(Tv / dTv)), dt, done, [&](double h, double th) { fd.step(h, th); });
-    const double t = te.time_for_Tv(Tv);
-    const std::vector<double> u = fd.uy();
-    double eT = 0.0, ep = 0.0, eu = 0.0, umax = 0.0;
-    for (int i = 0; i <= N; ++i) {
-      const double y = fd.heat.y(i);
-      eT = std::max(eT, std::abs(fd.heat.u()[i] - te.theta(y, t)));
-      ep = std::max(ep, std::abs(fd.water.u()[i] - te.pl(y, t)));
-      eu = std::max(eu, std::abs(u[i] - te.uy(y, t)));
-      umax = std::max(umax, std::abs(te.uy(y, t)));
+  // incompressible water, and the storage of a compressible one (Kl = n M: B = 1/2)
+  for (const double Kl_over_nM : {0.0, 1.0}) {
+    ThermoelasticSpec s;
+    s.Kl = Kl_over_nM * s.n * Thermoelastic(s).M();
+    const Thermoelastic te(s);
+    const int N = 400;
+    const double dTv = 1e-4, dt = te.time_for_Tv(dTv);
+    CoupledFD fd(te, N);
+    int done = 0;
+    for (double Tv : {0.1, 1.0, 5.0}) {
+      march(int(std::lround(Tv / dTv)), dt, done, [&](double h, double th) { fd.step(h, th); });
+      const double t = te.time_for_Tv(Tv);
+      const std::vector<double> u = fd.uy();
+      double eT = 0.0, ep = 0.0, eu = 0.0, umax = 0.0;
+      for (int i = 0; i <= N; ++i) {
+        const double y = fd.heat.y(i);
+        eT = std::max(eT, std::abs(fd.heat.u()[i] - te.theta(y, t)));
+        ep = std::max(ep, std::abs(fd.water.u()[i] - te.pl(y, t)));
+        eu = std::max(eu, std::abs(u[i] - te.uy(y, t)));
+        umax = std::max(umax, std::abs(te.uy(y, t)));
+      }
+      EXPECT_LT(eT / s.dT0, 1e-4) << "Tv = " << Tv << ", Kl = " << s.Kl;
+      EXPECT_LT(ep / s.q, 1e-4) << "Tv = " << Tv << ", Kl = " << s.Kl;
+      EXPECT_LT(eu / umax, 1e-3) << "Tv = " << Tv << ", Kl = " << s.Kl;
+      const std::string at = "_Tv" + std::to_string(Tv) + (s.Kl > 0.0 ? "_storage" : "");
+      RecordProperty("theta_error_over_dT0" + at, sci(eT / s.dT0));
+      RecordProperty("pl_error_over_q" + at, sci(ep / s.q));
+      RecordProperty("uy_error_over_max_uy" + at, sci(eu / umax));
     }
-    EXPECT_LT(eT / s.dT0, 1e-4) << "Tv = " << Tv;
-    EXPECT_LT(ep / s.q, 1e-4) << "Tv = " << Tv;
-    EXPECT_LT(eu / umax, 1e-3) << "Tv = " << Tv;
-    const std::string at = "_Tv" + std::to_string(Tv);
-    RecordProperty("theta_error_over_dT0" + at, sci(eT / s.dT0));
-    RecordProperty("pl_error_over_q" + at, sci(ep / s.q));
-    RecordProperty("uy_error_over_max_uy" + at, sci(eu / umax));
   }
 }
 

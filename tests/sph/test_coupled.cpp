@@ -78,6 +78,36 @@ TEST(CoupledThermoelastic, PressureDisplacementAndTemperatureWithin2Percent) {
   EXPECT_LT(r.at("max_e_T").get<double>(), 0.02);
 }
 
+TEST(CoupledThermoelastic, ImplicitWaterInTheUndrainedSplitWithin2Percent) {
+  // Kl = n M (c_v halves), ten mechanical steps per macro step, time scaling 4: the pore
+  // pressure's own undrained response is carried by the solid step by step, the solve lets it flow
+  const std::string f = "scenes/thermoelastic_consolidation_implicit.json";
+  const double cv = kCvIncompressible / 2.0;
+  const json s = run_scene(consolidation_column(read(f), 0.1, {0.1, 0.5}, cv), f);
+  const json& r = s.at("consolidation_reference");
+  EXPECT_NEAR(r.at("c_v_m2_s").get<double>(), cv, 1e-6 * cv);
+  EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
+  EXPECT_LT(r.at("max_e_uy").get<double>(), 0.02);
+  EXPECT_LT(r.at("max_e_T").get<double>(), 0.02);
+  const json& c = s.at("coupled");
+  EXPECT_GE(c.at("mechanical_steps").get<double>(), 9.0 * c.at("macro_steps").get<double>());
+  const json& ls = s.at("hydraulic").at("linear_solver");
+  EXPECT_EQ(ls.at("solves").get<long>(), c.at("macro_steps").get<long>());
+  EXPECT_LT(ls.at("relative_residual_max").get<double>(), 1e-8);
+}
+
+TEST(CoupledThermoelastic, ImplicitIncompressibleWaterIsRefused) {
+  const std::string f = "scenes/thermoelastic_consolidation_implicit.json";
+  json j = consolidation_column(read(f), 0.2, {0.02}, kCvIncompressible);
+  j["hydraulic"].erase("Kl_Pa");
+  try {
+    build_model(scene_from_json(j, data(f), {}));
+    ADD_FAILURE() << "incompressible implicit water with mechanics was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("Kl_Pa"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CoupledThreads, OneAndTwoThreadsGiveIdenticalFields) {
   json j =
       consolidation_column(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02}, 5.243);

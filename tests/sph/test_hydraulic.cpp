@@ -303,3 +303,48 @@ TEST(Hydraulic, ExcessPressureDiffusionMatchesSeriesExplicitAndTpi) {
   // converge to the series as the step shrinks
   EXPECT_GT(error("tpi", 5.0, "p_star"), 0.1);
 }
+
+TEST(Hydraulic, ImplicitDiffusionHasNoStepLimitAndConvergesFirstOrder) {
+  // the series problem above, backward Euler with steps 10 to 40 times the explicit limit (10 s;
+  // 400 s is just under the heat step of the column)
+  const double H = 2.0, p0 = 1e4, k = 1e-6, Kl = 1e5, n = 0.44, gw = 9810.0;
+  const double cv = k * Kl / (gw * n), t = 0.2 * H * H / cv;
+  auto error = [&](double dt_max, long* solves) {
+    json j = unfrozen_column();
+    j["hydraulic"]["integrator"] = "implicit";
+    j["hydraulic"]["Kl_Pa"] = Kl;
+    j["hydraulic"]["dt_max_s"] = dt_max;
+    j["hydraulic"]["materials"]["soil"]["k_m_s"] = k;
+    j["hydraulic"]["initial"] = {{"water_table_m", H}, {"pl_Pa", p0}};
+    j["time"]["end_s"] = t;
+    j["time"]["output_times_s"] = {t};
+    auto m = model(j, 0.04);
+    run_quiet(*m);
+    double e = 0.0;
+    for (std::size_t i = 0; i < m->P().n_real; ++i) {
+      const double y = m->P().x[1][i];
+      double u = 0.0;
+      for (int q = 0; q < 200; ++q) {
+        const double M = (2.0 * q + 1.0) * M_PI;
+        u += 4.0 * p0 / M * std::sin(M * y / (2.0 * H)) * std::exp(-M * M * cv * t / (4.0 * H * H));
+      }
+      e = std::max(e, std::abs(m->hydro->pl[i] - gw * (H - y) - u));
+    }
+    *solves = m->hydro->linear_solves;
+    EXPECT_LT(m->hydro->linear_residual_max, 1e-8);
+    std::printf("implicit dt_max %g: %ld solves, %ld direct, max |u - u_series| / p0 = %.3g\n",
+                dt_max, *solves, m->hydro->direct_fallbacks, e / p0);
+    return e / p0;
+  };
+  long s400 = 0, s200 = 0, s100 = 0;
+  const double e400 = error(400.0, &s400), e200 = error(200.0, &s200), e100 = error(100.0, &s100);
+  // the step really is dt_max (t / 200 s = 173 steps; explicit needs 3453 of 10 s)
+  EXPECT_GE(s200, 173);
+  EXPECT_LE(s200, 175);
+  EXPECT_LT(e100, 0.02);
+  // first order: halving the step roughly halves the error
+  EXPECT_GT(e400 / e200, 1.6);
+  EXPECT_LT(e400 / e200, 2.4);
+  EXPECT_GT(e200 / e100, 1.6);
+  EXPECT_LT(e200 / e100, 2.4);
+}

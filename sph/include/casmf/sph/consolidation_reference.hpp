@@ -67,34 +67,38 @@ struct ThermoelasticSpec {
   double L = 7.0, q = 1e3;  // m, Pa (carried by the water at t = 0+)
   double E = 6e6, nu = 0.4;
   double k = 4e-3, gamma_w = 9810.0;
-  double n = 0.2;                       // incompressible water: does not enter
+  double n = 0.2;                       // porosity (enters with the storage n / Kl)
+  double Kl = 0.0;                      // water bulk modulus (Pa); 0 or infinity: incompressible
   double lambda = 86.3e3, C = 167.2e3;  // W/m/K, J/m^3/K
   double beta = 9e-7;                   // volumetric skeleton expansion (1/K)
   double dT0 = 50.0;                    // step of the top temperature at t = 0 (K)
 };
 
-// Heat dT/dt = kappa d2T/dy2 (decoupled) and dpl/dt = c_v d2pl/dy2 - K beta dtheta/dt with
-// c_v = k M / gamma_w; skeleton sigma*_yy = M eps_yy - K beta theta. Heating expands the
-// skeleton and draws water in, so it lowers pl (Aboustit's mixture raises it: see the docs).
+// Heat dT/dt = kappa d2T/dy2 (decoupled) and dpl/dt = c_v d2pl/dy2 - B K beta dtheta/dt with
+// storage S = 1/M + n/Kl, c_v = k / (gamma_w S), B = 1 / (M S) (1 and k M / gamma_w for
+// incompressible water), pl = B q at t = 0+; skeleton sigma*_yy = M eps_yy - K beta theta. Heating
+// expands the skeleton and draws water in, so it lowers pl (Aboustit's mixture raises it: see the
+// docs).
 class Thermoelastic {
  public:
   explicit Thermoelastic(const ThermoelasticSpec& s);
   const ThermoelasticSpec& spec() const { return s_; }
   double M() const { return M_; }
   double K() const { return K_; }
-  double c_v() const { return s_.k * M_ / s_.gamma_w; }
+  double B() const { return (1.0 / M_) / S_; }
+  double c_v() const { return s_.k / (s_.gamma_w * S_); }
   double kappa() const { return s_.lambda / s_.C; }
   double Tv(double t) const { return c_v() * t / (s_.L * s_.L); }
   double time_for_Tv(double Tv) const { return Tv * s_.L * s_.L / c_v(); }
   double theta(double y, double t) const;  // T - T0
   double pl(double y, double t) const;
-  double uy(double y, double t) const;  // from the state before loading (0 at t = 0+)
+  double uy(double y, double t) const;  // from before loading; t <= 0: the undrained t = 0+
 
  private:
   // The coupling sums over sin and cos (the thermal source's share of pl and of its integral).
   UnitColumn coupling(double zeta, double t) const;
   ThermoelasticSpec s_;
-  double M_, K_;
+  double M_, K_, S_;
 };
 
 // A consolidation column scene (terzaghi*.json, thermoelastic_consolidation.json) resized for

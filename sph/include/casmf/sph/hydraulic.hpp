@@ -4,7 +4,9 @@
 //   s = -n (1 - eta) Ti dT/dt - f div v_s,   eta = rho_i / rho_l,   f = Sr + eta Si (frozen), 1,
 // k the hydraulic conductivity (m/s), E the first-order correction of eq. 53. Pair
 // coefficients A_ij = 4 k_i k_j / (k_i + k_j) lw_ij (harmonic mean, the heat kernel's form).
-// Two updates: explicit Euler and the three-point integration (TPI, eqs. 76-78, design page).
+// Three updates: explicit Euler, the three-point integration (TPI, eqs. 76-78, design page),
+// and backward Euler with one sparse linear solve per step (hydraulic_implicit.cpp), which has
+// no step limit.
 // div v_s is an optional per-real-particle array (1/s) set by the mechanics; null: rigid.
 #pragma once
 #include <cmath>
@@ -36,6 +38,9 @@ class HydraulicKernel {
                         const std::vector<std::uint8_t>& frozen_old, double dt);
   void explicit_step(double dt);
   void tpi_step(double dt);
+  // Backward Euler: every pair term at p^{n+1}, one sparse solve (BiCGSTAB with an incomplete
+  // LU, SparseLU if it stalls); no step limit.
+  void implicit_step(double dt);
   void shepard();
   // Largest stable explicit step C_CFL * min gamma_w C h^2 / k (design page, corrected eq. 64).
   double explicit_limit(double h) const;
@@ -44,6 +49,10 @@ class HydraulicKernel {
   // storage term exactly as the update applies it, eq. 70's Cs_u included).
   double water_mass(const std::vector<double>& Sr) const;
   void apply_mirrors(std::vector<double>& p) const;
+  // Per real particle, the pore pressure's undrained response to the solid's volumetric strain,
+  // f / C (Pa), from the storage and the source factor of the flow equation; 0 where pl is
+  // held (ponding, drained) or the water is incompressible.
+  void undrained_moduli(std::vector<double>& M) const;
 
   std::vector<double> pl, pl_prev, pl_init, k;  // Pa, Pa, Pa, m/s
   std::vector<std::uint8_t> frozen, fixed;
@@ -52,8 +61,10 @@ class HydraulicKernel {
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m
   double stored_volume = 0.0;      // sum of V C dpl, m^3 per m
   long sweeps_done = 0;
-  double wall_s = 0.0;  // time spent in the pore-water updates (set by the time loop)
-  double mass0 = 0.0;   // water_mass at the start of the run
+  long linear_solves = 0, linear_iterations = 0, direct_fallbacks = 0;
+  double linear_residual_max = 0.0;  // largest relative residual of an accepted solve
+  double wall_s = 0.0;               // time spent in the pore-water updates (set by the time loop)
+  double mass0 = 0.0;                // water_mass at the start of the run
 
  private:
   double storage(std::size_t i) const;  // C (1/Pa)

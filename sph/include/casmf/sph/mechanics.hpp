@@ -154,6 +154,11 @@ class Mechanics {
   // Explicit compressible pore water stiffens the fast (undrained) waves: the P-wave modulus
   // gains K_w = Kl / n (Biot, incompressible grains), set by the coupled loop.
   void set_pore_modulus(double Kw) { Kw_ = Kw; }
+  // Undrained split (implicit pore water): every step raises pl of each real particle by
+  // -M_i tr(deps), M_i = f/C of the pore-water storage (Pa per unit strain, 0: pl held), so the
+  // solid feels its own undrained pore pressure at once and the water solve that follows only
+  // lets it flow. Null: pl is held through the steps (explicit water, TPI).
+  void set_undrained(const std::vector<double>* moduli) { undrained_ = moduli; }
   void step(double dt);  // one leap-frog step
   const MechFields& fields() const { return F_; }
   MechFields& fields() { return F_; }
@@ -193,6 +198,7 @@ class Mechanics {
   double c_max_ = 0.0, W_dx_ = 0.0;
   long step_ = 0;
   bool first_ = true;
+  const std::vector<double>* undrained_ = nullptr;
   double eta_ = 0.0;                  // damping in force
   bool damp_all_ = true;              // the damping acts on every particle (gravity stage)
   bool elastic_stage_ = false;        // casm-f on its elastic law (gravity stage)

@@ -1,0 +1,138 @@
+// Backward-Euler pore-water update: the flow equation of hydraulic.hpp with every pair term at
+// p^{n+1}, assembled as one sparse system over the real particles and solved once per step.
+// Mirrors enter through their sources (a head copy is phi_src, a drained mirror 2 pl_d - p_src),
+// so the matrix carries the boundary conditions exactly. The first-order correction E is linear
+// in phi and goes into the matrix too, which makes it non-symmetric: BiCGSTAB with an incomplete
+// LU, and a direct SparseLU when the iteration stalls. Coupled to the explicit solid, the
+// pressure's response to a step's volume change is bounded by the storage, Kl/n per unit strain,
+// which the solid's step already resolves (Mechanics::set_pore_modulus); incompressible water
+// has no such bound and is refused there (hydraulic_scene.cpp).
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "casmf/sph/hydraulic.hpp"
+
+namespace casmf::sph {
+
+void HydraulicKernel::undrained_moduli(std::vector<double>& Mu) const {
+  Mu.assign(P_.n_real, 0.0);
+  for (std::size_t i = 0; i < P_.n_real; ++i) {
+    const double C = storage(i);
+    if (fixed[i] || !(C > 0.0)) continue;
+    const HeatMaterial& M = mats_[P_.material[i]];
+    const double eta = M.mixture ? M.props.rho_i / M.props.rho_l : 1.0;
+    const double f = frozen[i] ? Sr_[i] + eta * (1.0 - Sr_[i]) : 1.0;
+    Mu[i] = f / C;
+  }
+}
+
+void HydraulicKernel::implicit_step(double dt) {
+  using SpMat = Eigen::SparseMatrix<double>;
+  const std::size_t n = P_.n_real;
+  const double gw = s_.gamma_w(), gh = s_.head_gamma();
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(std::size_t(L_.offset[n]) + n);
+  const auto nn = static_cast<Eigen::Index>(n);
+  Eigen::VectorXd b(nn), guess(nn);
+  std::vector<double> C(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    guess[Eigen::Index(i)] = pl[i];
+    if (fixed[i]) {
+      trip.emplace_back(Eigen::Index(i), Eigen::Index(i), 1.0);
+      b[Eigen::Index(i)] = pl[i];
+      continue;
+    }
+    C[i] = storage(i);
+    const double c = gw * C[i] / dt;
+    double diag = c, rhs = c * pl[i] + gw * source(i);
+    const double ki = k[i], yi = P_.x[1][i], Sx = G_.S[2 * i], Sy = G_.S[2 * i + 1];
+    for (std::int64_t q = L_.offset[i]; q < L_.offset[i + 1]; ++q) {
+      const std::int32_t j = L_.index[q];
+      if (s_.thaw_front_impermeable && frozen[i] != frozen[j]) continue;  // T-e
+      const double kj = k[j];
+      const double A = ki + kj > 0.0 ? 4.0 * ki * kj / (ki + kj) * G_.lw[q] : 0.0;
+      const double a = A - 2.0 * ki * (G_.gw[2 * q] * Sx + G_.gw[2 * q + 1] * Sy);
+      // phi_j = sig p_src + kap, with p_src an unknown unless it is held
+      std::size_t src = std::size_t(j);
+      double sig = 1.0, kap = 0.0;
+      if (std::size_t(j) < n) {
+        kap = gh * P_.x[1][j];
+      } else {
+        src = std::size_t(P_.source[j]);
+        if (mode_[j] == 2) {
+          sig = -1.0;
+          kap = 2.0 * drained_pl_[j] + gh * P_.x[1][j];
+        } else {
+          kap = gh * P_.x[1][src];
+        }
+      }
+      if (fixed[src]) {
+        kap += sig * pl[src];
+        sig = 0.0;
+      }
+      diag += a;
+      rhs += a * (kap - gh * yi);
+      if (sig != 0.0) trip.emplace_back(Eigen::Index(i), Eigen::Index(src), -a * sig);
+    }
+    trip.emplace_back(Eigen::Index(i), Eigen::Index(i), diag);
+    b[Eigen::Index(i)] = rhs;
+  }
+  SpMat Amat(nn, nn);
+  Amat.setFromTriplets(trip.begin(), trip.end());
+  Amat.makeCompressed();
+
+  Eigen::VectorXd x;
+  Eigen::BiCGSTAB<SpMat, Eigen::IncompleteLUT<double>> it;
+  it.setTolerance(s_.linear_tolerance);
+  it.setMaxIterations(400);
+  it.compute(Amat);
+  bool ok = it.info() == Eigen::Success;
+  if (ok) {
+    x = it.solveWithGuess(b, guess);
+    ok = it.info() == Eigen::Success && x.allFinite();
+    linear_iterations += it.iterations();
+  }
+  if (!ok) {  // direct fallback
+    Eigen::SparseLU<SpMat> lu;
+    lu.compute(Amat);
+    if (lu.info() != Eigen::Success)
+      throw std::runtime_error(
+          "the implicit pore-water system is singular (" + lu.lastErrorMessage() +
+          "): incompressible water in a domain without a drained boundary has no unique "
+          "pressure; give a drained boundary or a water bulk modulus Kl_Pa");
+    x = lu.solve(b);
+    ++direct_fallbacks;
+  }
+  // residual relative to |b|, floored at the residual of a 1 Pa error on every diagonal (a
+  // right-hand side of zero, incompressible water at rest, has the answer 0 and |b| = 0)
+  const double floor = Amat.diagonal().norm() * 1.0;
+  const double res = (Amat * x - b).norm() / std::max(b.norm(), floor);
+  if (!x.allFinite() || res > 1e3 * s_.linear_tolerance)
+    throw std::runtime_error("the implicit pore-water solve did not converge (relative residual " +
+                             std::to_string(res) + ")");
+  linear_residual_max = std::max(linear_residual_max, res);
+  ++linear_solves;
+
+  const std::vector<double> p_old(pl.begin(), pl.begin() + std::int64_t(n));
+  pl_prev = pl;
+  for (std::size_t i = 0; i < n; ++i) pl[i] = x[std::int64_t(i)];
+  apply_mirrors(pl);
+  // drained inflow with the new pressures (the same pair terms the solve balanced), and storage
+  double inflow = 0.0, stored = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fixed[i]) continue;
+    double sumA, num, E, ba, bp;
+    pairs(i, pl, sumA, num, E, &ba, &bp);
+    inflow += P_.V[i] * (bp - ba * (pl[i] + gh * P_.x[1][i])) / gw * dt;
+    stored += P_.V[i] * C[i] * (pl[i] - p_old[i]);
+  }
+  inflow_volume += inflow;
+  stored_volume += stored;
+  ++sweeps_done;
+}
+
+}  // namespace casmf::sph
