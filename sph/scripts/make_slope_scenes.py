@@ -96,8 +96,12 @@ def scene(soil, variant):
             {"name": "right_rock", "body": "rock", "side": "x_max", "condition": "zero_flux"}],
         "thermal": {"free_surface": {"T_C": 5.0, "threshold": 0.84}},
         "initial": {"T_C": -5.0},
+        # implicit pore water (backward Euler in the undrained split) instead of the paper's
+        # explicit update: the same histories on the quick clay scene (Middle |u| at 30 min
+        # within 1 %, failure at 524 s against 532 s) without the explicit limit of the thawed
+        # soil (0.65 s at dx 0.3 where pl > 0); docs/slope-scenes.md
         "hydraulic": {
-            "integrator": "explicit",
+            "integrator": "implicit",
             "Kl_Pa": n / N_OVER_KL,
             "Cs_u_1_Pa": 4e-6,
             "thaw_front_impermeable": True,
