@@ -1,6 +1,7 @@
 // `casmf verify` / `casmf reproduce` cases of the coupled THM solver: Terzaghi (explicit pore
 // water with an artificial Kl, and TPI with incompressible water) and the thermo-elastic
-// consolidation of the paper's 5.4, against their closed forms (docs/consolidation-references.md).
+// consolidation of the paper's 5.4 (TPI, incompressible; and implicit water with Kl = n M in the
+// undrained split), against their closed forms (docs/consolidation-references.md).
 // Full: the scenes as given (Tv up to 2, 2 and 10; the thermo-elastic one at dx = 0.1 m);
 // quick: up to Tv = 0.5 at dx = 0.1 m.
 #include <cmath>
@@ -14,7 +15,7 @@ namespace casmf::cli {
 namespace {
 
 bool m_thermo(const char* name) {
-  return std::string(name) == "thermoelastic_consolidation";
+  return std::string(name).rfind("thermoelastic_consolidation", 0) == 0;
 }
 
 std::vector<CaseRow> sph_coupled(const std::string& out_dir, bool quick) {
@@ -24,13 +25,14 @@ std::vector<CaseRow> sph_coupled(const std::string& out_dir, bool quick) {
     double c_v;  // m^2/s, for the quick end time at Tv = 0.5
   };
   for (const Spec& sp : {Spec{"terzaghi_explicit", 2.6214}, Spec{"terzaghi", 5.2429},
-                         Spec{"thermoelastic_consolidation", 5.2429}}) {
+                         Spec{"thermoelastic_consolidation", 5.2429},
+                         Spec{"thermoelastic_consolidation_implicit", 2.6212}}) {
     sph::SceneOverrides o;
     if (quick) {
       o.dx = 0.1;
       o.end_s = 0.5 * 49.0 / sp.c_v;
     } else if (m_thermo(sp.name)) {
-      o.dx = 0.1;  // the scene's dx 0.05 to Tv = 10 takes about 40 min: `casmf sph` runs it
+      o.dx = 0.1;  // the scenes' dx 0.05 to Tv = 10 takes about an hour: `casmf sph` runs it
     }
     auto m = sph::build_model(
         sph::load_scene(data_dir() + "/scenes/" + std::string(sp.name) + ".json", o));

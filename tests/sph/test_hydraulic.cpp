@@ -256,38 +256,58 @@ TEST(Hydraulic, PermeabilityFromTheMaterialFile) {
   EXPECT_THROW(model(j, 0.04), casmf::InputError);
 }
 
-TEST(Hydraulic, ExcessPressureDiffusionMatchesSeriesExplicitAndTpi) {
-  // unfrozen column, drained bottom, impermeable top, uniform initial excess p0 over the
-  // hydrostatic field: u = sum 4 p0 / (M pi) sin(M pi y / 2H) exp(-M^2 pi^2 c_v t / 4H^2),
-  // M = 2m + 1, c_v = k Kl / (gamma_w n); compared at T_v = c_v t / H^2 = 0.2
-  const double H = 2.0, p0 = 1e4, k = 1e-6, Kl = 1e5, n = 0.44, gw = 9810.0;
-  const double cv = k * Kl / (gw * n), t = 0.2 * H * H / cv;
-  auto error = [&](const char* integ, double dt_max, const char* storage, int sweeps = 1) {
+namespace {
+
+// The excess-pressure column of the two series tests: unfrozen, drained bottom, impermeable
+// top, uniform initial excess p0 over the hydrostatic field; u = sum 4 p0 / (M pi)
+// sin(M pi y / 2H) exp(-M^2 pi^2 c_v t / 4H^2), M = 2m + 1, c_v = k Kl / (gamma_w n).
+struct ExcessColumn {
+  double H = 2.0, p0 = 1e4, k = 1e-6, Kl = 1e5, n = 0.44, gw = 9810.0;
+  double cv() const { return k * Kl / (gw * n); }
+  double t() const { return 0.2 * H * H / cv(); }  // T_v = 0.2
+  json scene(const char* integ) const {
     json j = unfrozen_column();
     j["hydraulic"]["integrator"] = integ;
-    j["hydraulic"]["sweeps"] = sweeps;
     j["hydraulic"]["Kl_Pa"] = Kl;
-    j["hydraulic"]["tpi_storage"] = storage;
-    if (dt_max > 0) j["hydraulic"]["dt_max_s"] = dt_max;
     j["hydraulic"]["materials"]["soil"]["k_m_s"] = k;
     j["hydraulic"]["initial"] = {{"water_table_m", H}, {"pl_Pa", p0}};
-    j["time"]["end_s"] = t;
-    j["time"]["output_times_s"] = {t};
-    auto m = model(j, 0.04);
-    run_quiet(*m);
+    j["time"]["end_s"] = t();
+    j["time"]["output_times_s"] = {t()};
+    return j;
+  }
+  // max |u - u_series| / p0 over the real particles at the end
+  double error(const Model& m) const {
     double e = 0.0;
-    for (std::size_t i = 0; i < m->P().n_real; ++i) {
-      const double y = m->P().x[1][i];
+    for (std::size_t i = 0; i < m.P().n_real; ++i) {
+      const double y = m.P().x[1][i];
       double u = 0.0;
       for (int q = 0; q < 200; ++q) {
         const double M = (2.0 * q + 1.0) * M_PI;
-        u += 4.0 * p0 / M * std::sin(M * y / (2.0 * H)) * std::exp(-M * M * cv * t / (4.0 * H * H));
+        u += 4.0 * p0 / M * std::sin(M * y / (2.0 * H)) *
+             std::exp(-M * M * cv() * t() / (4.0 * H * H));
       }
-      e = std::max(e, std::abs(m->hydro->pl[i] - gw * (H - y) - u));
+      e = std::max(e, std::abs(m.hydro->pl[i] - gw * (H - y) - u));
     }
-    std::printf("%s dt_max %g storage %s: max |u - u_series| / p0 = %.3g\n", integ, dt_max, storage,
-                e / p0);
     return e / p0;
+  }
+};
+
+}  // namespace
+
+TEST(Hydraulic, ExcessPressureDiffusionMatchesSeriesExplicitAndTpi) {
+  // the excess-pressure column, compared at T_v = c_v t / H^2 = 0.2
+  const ExcessColumn c;
+  auto error = [&](const char* integ, double dt_max, const char* storage, int sweeps = 1) {
+    json j = c.scene(integ);
+    j["hydraulic"]["sweeps"] = sweeps;
+    j["hydraulic"]["tpi_storage"] = storage;
+    if (dt_max > 0) j["hydraulic"]["dt_max_s"] = dt_max;
+    auto m = model(j, 0.04);
+    run_quiet(*m);
+    const double e = c.error(*m);
+    std::printf("%s dt_max %g storage %s: max |u - u_series| / p0 = %.3g\n", integ, dt_max, storage,
+                e);
+    return e;
   };
   // explicit (dt = 0.1 gamma_w C h^2 / k = 10 s): the 2 % consolidation target
   EXPECT_LT(error("explicit", 0.0, "p_n"), 0.02);
@@ -307,34 +327,18 @@ TEST(Hydraulic, ExcessPressureDiffusionMatchesSeriesExplicitAndTpi) {
 TEST(Hydraulic, ImplicitDiffusionHasNoStepLimitAndConvergesFirstOrder) {
   // the series problem above, backward Euler with steps 10 to 40 times the explicit limit (10 s;
   // 400 s is just under the heat step of the column)
-  const double H = 2.0, p0 = 1e4, k = 1e-6, Kl = 1e5, n = 0.44, gw = 9810.0;
-  const double cv = k * Kl / (gw * n), t = 0.2 * H * H / cv;
+  const ExcessColumn c;
   auto error = [&](double dt_max, long* solves) {
-    json j = unfrozen_column();
-    j["hydraulic"]["integrator"] = "implicit";
-    j["hydraulic"]["Kl_Pa"] = Kl;
+    json j = c.scene("implicit");
     j["hydraulic"]["dt_max_s"] = dt_max;
-    j["hydraulic"]["materials"]["soil"]["k_m_s"] = k;
-    j["hydraulic"]["initial"] = {{"water_table_m", H}, {"pl_Pa", p0}};
-    j["time"]["end_s"] = t;
-    j["time"]["output_times_s"] = {t};
     auto m = model(j, 0.04);
     run_quiet(*m);
-    double e = 0.0;
-    for (std::size_t i = 0; i < m->P().n_real; ++i) {
-      const double y = m->P().x[1][i];
-      double u = 0.0;
-      for (int q = 0; q < 200; ++q) {
-        const double M = (2.0 * q + 1.0) * M_PI;
-        u += 4.0 * p0 / M * std::sin(M * y / (2.0 * H)) * std::exp(-M * M * cv * t / (4.0 * H * H));
-      }
-      e = std::max(e, std::abs(m->hydro->pl[i] - gw * (H - y) - u));
-    }
+    const double e = c.error(*m);
     *solves = m->hydro->linear_solves;
     EXPECT_LT(m->hydro->linear_residual_max, 1e-8);
     std::printf("implicit dt_max %g: %ld solves, %ld direct, max |u - u_series| / p0 = %.3g\n",
-                dt_max, *solves, m->hydro->direct_fallbacks, e / p0);
-    return e / p0;
+                dt_max, *solves, m->hydro->direct_fallbacks, e);
+    return e;
   };
   long s400 = 0, s200 = 0, s100 = 0;
   const double e400 = error(400.0, &s400), e200 = error(200.0, &s200), e100 = error(100.0, &s100);
