@@ -1,11 +1,12 @@
 // casmf bench consolidation [--out DIR] [--quick]: work-precision of the coupled consolidation
 // scenes (data/scenes/terzaghi_explicit.json, terzaghi.json, thermoelastic_consolidation.json)
-// against their closed forms, for dx 0.2, 0.1 and 0.05 m (--quick: 0.2 and 0.1) and six
+// against their closed forms, for dx 0.2, 0.1 and 0.05 m (--quick: 0.2 and 0.1) and seven
 // variants: Terzaghi with explicit pore pressure, Terzaghi TPI with one and with four sweeps,
 // Terzaghi TPI four sweeps with quasi-static time scaling 4, thermo-elastic TPI four sweeps in
-// real time and with time scaling 4. Every run ends at Tv = 1 with outputs at Tv = 0.1, 0.5, 1.
-// Writes work_precision.csv, summary.json and work_precision.png (sph/scripts/
-// plot_consolidation_bench.py) into DIR.
+// real time and with time scaling 4, and thermo-elastic with implicit water (Kl = n M, the
+// undrained split) at ten mechanical steps per macro step and time scaling 4. Every run ends at Tv
+// = 1 with outputs at Tv = 0.1, 0.5, 1. Writes work_precision.csv, summary.json and
+// work_precision.png (sph/scripts/ plot_consolidation_bench.py) into DIR.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,15 +38,18 @@ struct Variant {
   int sweeps = 0;        // 0: the scene's own (explicit water)
   double scaling = 1.0;  // time_scaling_max
   double cv = kCv;
+  int n_m = 1;  // mechanical steps per macro step
 };
 
 std::vector<Variant> variants() {
-  return {{"terzaghi_explicit", "terzaghi_explicit", 0, 1.0, 0.5 * kCv},
-          {"terzaghi_tpi_s1", "terzaghi", 1, 1.0, kCv},
-          {"terzaghi_tpi_s4", "terzaghi", 4, 1.0, kCv},
-          {"terzaghi_tpi_s4_S4", "terzaghi", 4, 4.0, kCv},
-          {"thermo_tpi_s4", "thermoelastic_consolidation", 4, 1.0, kCv},
-          {"thermo_tpi_s4_S4", "thermoelastic_consolidation", 4, 4.0, kCv}};
+  return {
+      {"terzaghi_explicit", "terzaghi_explicit", 0, 1.0, 0.5 * kCv},
+      {"terzaghi_tpi_s1", "terzaghi", 1, 1.0, kCv},
+      {"terzaghi_tpi_s4", "terzaghi", 4, 1.0, kCv},
+      {"terzaghi_tpi_s4_S4", "terzaghi", 4, 4.0, kCv},
+      {"thermo_tpi_s4", "thermoelastic_consolidation", 4, 1.0, kCv},
+      {"thermo_tpi_s4_S4", "thermoelastic_consolidation", 4, 4.0, kCv},
+      {"thermo_implicit_N10_S4", "thermoelastic_consolidation_implicit", 0, 4.0, 0.5 * kCv, 10}};
 }
 
 json read_json(const std::string& path) {
@@ -69,7 +73,7 @@ Row run_one(const Variant& v, double dx) {
   json j = sph::consolidation_column(read_json(file), dx, {0.1, 0.5, 1.0}, v.cv);
   if (v.sweeps > 0) j["hydraulic"]["sweeps"] = v.sweeps;
   j["coupling"]["time_scaling_max"] = v.scaling;
-  j["coupling"]["mechanical_steps"] = 1;
+  j["coupling"]["mechanical_steps"] = v.n_m;
   sph::SceneOverrides o;
   o.vtu = false;
   auto m = sph::build_model(sph::scene_from_json(j, file, o));

@@ -19,6 +19,7 @@ STYLE = {
     "terzaghi_tpi_s4_S4": ("tab:green", "v", "--"),
     "thermo_tpi_s4": ("tab:red", "D", "-"),
     "thermo_tpi_s4_S4": ("tab:red", "d", "--"),
+    "thermo_implicit_N10_S4": ("tab:purple", "P", "-."),
 }
 
 
