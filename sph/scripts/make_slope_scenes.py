@@ -8,6 +8,7 @@ two bodies coincide at dx = 0.3, 0.6 and 1.2 m, and no particle centre lies on t
     /usr/bin/python3 sph/scripts/make_slope_scenes.py   (from the repository root)
 """
 import json
+import math
 import os
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -16,21 +17,31 @@ OUT = os.path.join(ROOT, "data", "scenes")
 # geometry (m)
 L = 66.0  # width
 X_CREST, X_TOE = 16.8, 37.2  # the slope runs between these x
-Y_CREST, Y_TOE = 20.4, 8.4  # surface heights
+Y_TOE = 8.4  # surface height at the toe
 T_ACTIVE = 6.0  # vertical thickness of the active layer
+# crest heights: the issue's slope (12 m over 20.4 m, 30.5 degrees) and a gentle one (7.2 m,
+# 19.4 degrees) whose thawed, drained surface stands (Table 5's M = 0.87 is a friction angle of
+# about 22 degrees: the steep slope's thawed surface cannot stand; docs/slope-scenes.md). Both
+# rises over 20.4 m (10/17, 6/17) put no particle centre on the shared edge.
+Y_CREST = {"steep": 20.4, "gentle": 15.6}
 
-ACTIVE = [[0.0, Y_CREST - T_ACTIVE], [X_CREST, Y_CREST - T_ACTIVE], [X_TOE, Y_TOE - T_ACTIVE],
-          [L, Y_TOE - T_ACTIVE], [L, Y_TOE], [X_TOE, Y_TOE], [X_CREST, Y_CREST], [0.0, Y_CREST]]
-ROCK = [[0.0, 0.0], [L, 0.0], [L, Y_TOE - T_ACTIVE], [X_TOE, Y_TOE - T_ACTIVE],
-        [X_CREST, Y_CREST - T_ACTIVE], [0.0, Y_CREST - T_ACTIVE]]
+
+def active(yc):
+    return [[0.0, yc - T_ACTIVE], [X_CREST, yc - T_ACTIVE], [X_TOE, Y_TOE - T_ACTIVE],
+            [L, Y_TOE - T_ACTIVE], [L, Y_TOE], [X_TOE, Y_TOE], [X_CREST, yc], [0.0, yc]]
 
 
-def surface_y(x):
+def rock(yc):
+    return [[0.0, 0.0], [L, 0.0], [L, Y_TOE - T_ACTIVE], [X_TOE, Y_TOE - T_ACTIVE],
+            [X_CREST, yc - T_ACTIVE], [0.0, yc - T_ACTIVE]]
+
+
+def surface_y(x, yc):
     if x <= X_CREST:
-        return Y_CREST
+        return yc
     if x >= X_TOE:
         return Y_TOE
-    return Y_CREST - (x - X_CREST) * (Y_CREST - Y_TOE) / (X_TOE - X_CREST)
+    return yc - (x - X_CREST) * (yc - Y_TOE) / (X_TOE - X_CREST)
 
 
 # Table 5 variants: material file, porosity
@@ -41,19 +52,20 @@ K_ROCK = 2.5e-10  # m/s, frozen rock (and the soil's initial value, which we set
 K_THAWED = 2.5e-8  # m/s, thawed active layer
 
 
-def probes(dx):
+def probes(dx, yc):
     out = []
     for name, x in (("High", 18.0), ("Middle", 27.0), ("Low", 36.0)):
-        out.append({"name": name, "at_m": [x, surface_y(x) - 0.5 * dx], "follow": "particle"})
+        out.append({"name": name, "at_m": [x, surface_y(x, yc) - 0.5 * dx], "follow": "particle"})
     for prefix, x in (("MNo", 27.0), ("BNo", 33.0)):
         for k, depth in enumerate((1.2, 3.0, 4.2), start=1):
-            out.append({"name": "%s%d" % (prefix, k), "at_m": [x, surface_y(x) - depth],
+            out.append({"name": "%s%d" % (prefix, k), "at_m": [x, surface_y(x, yc) - depth],
                         "follow": "particle"})
     return out
 
 
-def scene(soil, variant):
+def scene(soil, variant, slope="steep"):
     file, n = SOILS[soil]
+    yc = Y_CREST[slope]
     rho = (1.0 - n) * 2650.0 + n * 1000.0  # saturated bulk density (kg/m^3)
     if variant == "full":
         dx, end, outs, probe_dt = 0.3, 200 * 3600.0, [4 * 3600.0 * k for k in range(1, 51)], 600.0
@@ -64,7 +76,8 @@ def scene(soil, variant):
     else:  # tiny: the test scene
         dx, end, outs, probe_dt = 1.2, 20.0, [10.0, 20.0], 5.0
         dt_h_max, nm, smax = 2.0, 2, 2000.0
-    name = "slope_%s%s" % (soil, "" if variant == "full" else "_" + variant)
+    name = "slope_%s%s%s" % (soil, "" if slope == "steep" else "_" + slope,
+                             "" if variant == "full" else "_" + variant)
     if variant == "tiny":
         name = "slope_tiny"
     heat_mat = {"file": file, "porosity": n, "conductivity_factor": ACCELERATION}
@@ -78,16 +91,18 @@ def scene(soil, variant):
     return name, {
         "name": name,
         "description": ("Thaw-induced failure of a hypothetical slope (Lian et al. 2025, section "
-                        "5.5), %s active layer (Table 5) over an elastic rock layer, dx = %g m; "
+                        "5.5), %s active layer (Table 5) over an elastic rock layer, %s slope (%.1f "
+                        "degrees), dx = %g m; "
                         "conductivities and permeabilities x %g (the paper's acceleration). "
                         "Written by sph/scripts/make_slope_scenes.py; docs/slope-scenes.md."
-                        % (soil, dx, ACCELERATION)),
+                        % (soil, slope, math.degrees(math.atan((yc - Y_TOE) / (X_TOE - X_CREST))),
+                           dx, ACCELERATION)),
         "dimension": 2,
         "dx_m": dx,
         "physics": ["thermal", "hydraulic", "mechanical"],
         "materials": {"soil": heat_mat, "rock": dict(heat_mat)},
-        "bodies": [{"name": "active", "polygon_m": ACTIVE, "material": "soil"},
-                   {"name": "rock", "polygon_m": ROCK, "material": "rock"}],
+        "bodies": [{"name": "active", "polygon_m": active(yc), "material": "soil"},
+                   {"name": "rock", "polygon_m": rock(yc), "material": "rock"}],
         "boundaries": [
             {"name": "left", "body": "active", "side": "x_min", "condition": "zero_flux"},
             {"name": "left_rock", "body": "rock", "side": "x_min", "condition": "zero_flux"},
@@ -131,7 +146,7 @@ def scene(soil, variant):
                      "failure": {"probe": "Middle", "rate_m_s": 1e-4, "arrest_rate_m_s": 1e-5},
                      "checkpoint_interval_s": 36000.0 if variant == "full" else 600.0},
         "time": {"end_s": end, "output_times_s": outs, "probe_interval_s": probe_dt},
-        "outputs": {"probes": probes(dx)},
+        "outputs": {"probes": probes(dx, yc)},
     }
 
 
@@ -142,6 +157,11 @@ def main():
             with open(os.path.join(OUT, name + ".json"), "w") as f:
                 json.dump(j, f, indent=2)
                 f.write("\n")
+    for soil in ("clay", "sand"):
+        name, j = scene(soil, "quick", "gentle")
+        with open(os.path.join(OUT, name + ".json"), "w") as f:
+            json.dump(j, f, indent=2)
+            f.write("\n")
     name, j = scene("clay", "tiny")
     with open(os.path.join(OUT, name + ".json"), "w") as f:
         json.dump(j, f, indent=2)
