@@ -74,10 +74,11 @@ ConsolidationComparison::ConsolidationComparison(const Model& m) {
     t.dT0 = T_top - s.T0_C;
     thermo_ = std::make_unique<Thermoelastic>(t);
     thermal_ = true;
-    // the largest top displacement over the run
+    // the largest top displacement over the run, from t = 0+ (the undrained step with storage)
     double umax = 0.0;
+    const double u0 = thermo_->uy(b.box[3], 0.0);
     for (int k = 1; k <= 400; ++k)
-      umax = std::max(umax, std::abs(thermo_->uy(b.box[3], s.end_s * k / 400.0)));
+      umax = std::max(umax, std::abs(thermo_->uy(b.box[3], s.end_s * k / 400.0) - u0));
     scale_u_ = umax;
     scale_T_ = std::abs(t.dT0);
   }

@@ -18,16 +18,31 @@
 
 namespace casmf::sph {
 
-void HydraulicKernel::undrained_moduli(std::vector<double>& Mu) const {
+void HydraulicKernel::begin_undrained(std::vector<double>& Mu) {
   Mu.assign(P_.n_real, 0.0);
+  split_C_.assign(P_.n_real, 0.0);
   for (std::size_t i = 0; i < P_.n_real; ++i) {
+    if (fixed[i]) continue;
     const double C = storage(i);
-    if (fixed[i] || !(C > 0.0)) continue;
+    split_C_[i] = C;
+    if (!(C > 0.0)) continue;
     const HeatMaterial& M = mats_[P_.material[i]];
     const double eta = M.mixture ? M.props.rho_i / M.props.rho_l : 1.0;
     const double f = frozen[i] ? Sr_[i] + eta * (1.0 - Sr_[i]) : 1.0;
     Mu[i] = f / C;
   }
+}
+
+void HydraulicKernel::end_undrained(const std::vector<double>& p_star) {
+  double stored = 0.0;
+  for (std::size_t i = 0; i < P_.n_real; ++i) {
+    if (fixed[i]) continue;
+    stored += P_.V[i] * split_C_[i] * (p_star[i] - pl[i]);
+    pl[i] = p_star[i];
+  }
+  stored_volume += stored;
+  apply_mirrors(pl);
+  split_ = true;
 }
 
 void HydraulicKernel::implicit_step(double dt) {
@@ -39,14 +54,18 @@ void HydraulicKernel::implicit_step(double dt) {
   const auto nn = static_cast<Eigen::Index>(n);
   Eigen::VectorXd b(nn), guess(nn);
   std::vector<double> C(n, 0.0);
+  std::vector<std::size_t> held;  // triplets of the held (fixed) rows
+  double diag_sum = 0.0;
+  long free_rows = 0;
   for (std::size_t i = 0; i < n; ++i) {
     guess[Eigen::Index(i)] = pl[i];
     if (fixed[i]) {
+      held.push_back(trip.size());
       trip.emplace_back(Eigen::Index(i), Eigen::Index(i), 1.0);
       b[Eigen::Index(i)] = pl[i];
       continue;
     }
-    C[i] = storage(i);
+    C[i] = split_ ? split_C_[i] : storage(i);
     const double c = gw * C[i] / dt;
     double diag = c, rhs = c * pl[i] + gw * source(i);
     const double ki = k[i], yi = P_.x[1][i], Sx = G_.S[2 * i], Sy = G_.S[2 * i + 1];
@@ -78,8 +97,20 @@ void HydraulicKernel::implicit_step(double dt) {
       rhs += a * (kap - gh * yi);
       if (sig != 0.0) trip.emplace_back(Eigen::Index(i), Eigen::Index(src), -a * sig);
     }
+    if (diag == 0.0 && c == 0.0) {  // no storage and no open pair: pl stays (as in TPI)
+      diag = 1.0;
+      rhs = pl[i];
+    }
     trip.emplace_back(Eigen::Index(i), Eigen::Index(i), diag);
     b[Eigen::Index(i)] = rhs;
+    diag_sum += diag;
+    ++free_rows;
+  }
+  // held rows scaled like the free ones, so that their values do not set |b|
+  const double dscale = free_rows > 0 ? diag_sum / double(free_rows) : 1.0;
+  for (std::size_t r = 0; r < held.size(); ++r) {
+    trip[held[r]] = Eigen::Triplet<double>(trip[held[r]].row(), trip[held[r]].col(), dscale);
+    b[trip[held[r]].row()] *= dscale;
   }
   SpMat Amat(nn, nn);
   Amat.setFromTriplets(trip.begin(), trip.end());
@@ -94,7 +125,7 @@ void HydraulicKernel::implicit_step(double dt) {
   if (ok) {
     x = it.solveWithGuess(b, guess);
     ok = it.info() == Eigen::Success && x.allFinite();
-    linear_iterations += it.iterations();
+    if (ok) linear_iterations += it.iterations();
   }
   if (!ok) {  // direct fallback
     Eigen::SparseLU<SpMat> lu;
@@ -111,7 +142,7 @@ void HydraulicKernel::implicit_step(double dt) {
   // right-hand side of zero, incompressible water at rest, has the answer 0 and |b| = 0)
   const double floor = Amat.diagonal().norm() * 1.0;
   const double res = (Amat * x - b).norm() / std::max(b.norm(), floor);
-  if (!x.allFinite() || res > 1e3 * s_.linear_tolerance)
+  if (!x.allFinite() || res > std::min(1e3 * s_.linear_tolerance, 1e-6))
     throw std::runtime_error("the implicit pore-water solve did not converge (relative residual " +
                              std::to_string(res) + ")");
   linear_residual_max = std::max(linear_residual_max, res);
@@ -132,6 +163,7 @@ void HydraulicKernel::implicit_step(double dt) {
   }
   inflow_volume += inflow;
   stored_volume += stored;
+  split_ = false;
   ++sweeps_done;
 }
 

@@ -44,7 +44,6 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (r.has("Kl_Pa") && !(h.Kl > 0.0)) r.fail("Kl_Pa", "expected Kl > 0 (Pa)");
   if (h.integrator == "explicit" && !(h.Kl > 0.0))
     r.fail("Kl_Pa", "missing: the explicit integrator needs a water bulk modulus (Pa)");
-
   h.g = r.number("g_m_s2", "the gravity (m/s^2)", 9.81);
   if (!(h.g >= 0.0)) r.fail("g_m_s2", "expected g >= 0 (m/s^2)");
   h.rho_l = r.number("rho_l_kg_m3", "the water density (kg/m^3)", 1000.0);

@@ -98,7 +98,7 @@ void build_coupled(Model& m) {
   m.solid = std::move(s);
   m.mech = std::make_unique<Mechanics>(*m.solid);
   const Scene& sc = m.scene;
-  if (sc.hydraulic && sc.hydraulic->integrator != "tpi" && sc.hydraulic->Kl > 0.0) {
+  if (sc.hydraulic && sc.hydraulic->integrator == "explicit" && sc.hydraulic->Kl > 0.0) {
     double n_min = 1.0;
     for (const HeatMaterial& hm : sc.materials)
       if (hm.porosity > 0.0) n_min = std::min(n_min, hm.porosity);
@@ -199,6 +199,8 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
     w.add("water.pl_init", W.pl_init);
     w.add("water.scalars", std::vector<double>{W.inflow_volume, W.stored_volume, W.mass0});
     w.add("water.sweeps", std::int64_t{W.sweeps_done});
+    w.add("water.linear", std::vector<double>{double(W.linear_solves), double(W.linear_iterations),
+                                              double(W.direct_fallbacks), W.linear_residual_max});
   }
   m.mech->save(w);
   w.write(path);
@@ -252,6 +254,10 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
     r.get("water.scalars", sc, 3);
     W.inflow_volume = sc[0], W.stored_volume = sc[1], W.mass0 = sc[2];
     r.get("water.sweeps", v), W.sweeps_done = long(v);
+    std::vector<double> lin;
+    r.get("water.linear", lin, 4);
+    W.linear_solves = long(lin[0]), W.linear_iterations = long(lin[1]);
+    W.direct_fallbacks = long(lin[2]), W.linear_residual_max = lin[3];
   }
   m.mech->load(r);
   // the heat/water geometry as it was last built, then the current positions and volumes
@@ -280,6 +286,12 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   const std::string wint = W ? s.hydraulic->integrator : "";
   const bool undrained = wint == "implicit";
   std::vector<double> und;
+  // the mechanics holds a pointer to und for the run only, also when the run throws
+  struct UndrainedGuard {
+    Mechanics& m;
+    ~UndrainedGuard() { m.set_undrained(nullptr); }
+  } guard{mech};
+  if (undrained) mech.set_undrained(&und);
   const MirrorMap mirrors = mirror_map(P, s.dx);
   std::vector<double> r, Sr_old, T_old(n), div(n, 0.0);
   std::vector<std::uint8_t> frozen_old;
@@ -327,18 +339,14 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   while (k < times.size() && times[k] <= ls.t * (1.0 + 1e-14)) ++k;  // restart: events passed
   res.steps = ls.steps;
   while (k < times.size()) {
-    // implicit water: the undrained split (the solid carries its own pore-pressure
-    // response), moduli from the state at the start of the step, the solid CFL with the stiffest
+    // implicit water: the undrained split (the solid carries its own pore-pressure response);
+    // the solid CFL takes the stiffest Sr f/C of the state at the start of the step (the stress
+    // carries Sr pl), the moduli themselves are taken after the heat step below
     if (undrained) {
-      W->undrained_moduli(und);
+      W->begin_undrained(und);
       double Kw = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        F.pl[i] = W->pl[i];
-        Kw = std::max(Kw, und[i]);
-      }
-      mech.copy_partner_stress();
+      for (std::size_t i = 0; i < n; ++i) Kw = std::max(Kw, H.Sr[i] * und[i]);
       mech.set_pore_modulus(Kw);
-      mech.set_undrained(&und);
     }
     const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
     double dt = std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
@@ -376,6 +384,11 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
       }
     }
     t_heat += seconds_since(c0);
+    if (undrained) {
+      W->begin_undrained(und);
+      for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];  // ponding may have changed pl
+      mech.copy_partner_stress();
+    }
     // mechanics: N_m steps of dt_m (time scaling S > 1), or real time at the CFL step
     c0 = Clock::now();
     int nsub = cs.mech_steps;
@@ -403,11 +416,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     c0 = Clock::now();
     if (W) {
       for (std::size_t i = 0; i < n; ++i) div[i] = undrained ? 0.0 : F.ev_acc[i] / dt;
-      if (undrained) {  // the flow starts from the undrained pressures of the steps
-        for (std::size_t i = 0; i < n; ++i)
-          if (!W->fixed[i]) W->pl[i] = F.pl[i];
-        W->apply_mirrors(W->pl);
-      }
+      if (undrained) W->end_undrained(F.pl);  // the flow starts from the undrained pressures
       if (wint == "tpi")
         W->tpi_step(dt);
       else if (wint == "implicit")
@@ -480,7 +489,6 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     fire_events(ls.t, res.steps, times, k, on_event, progress);
   }
   res.sim_time = ls.t;
-  mech.set_undrained(nullptr);
   if (W) W->wall_s += t_water;
   const MechTimers& mt = mech.timers();
   nlohmann::json hist = nlohmann::json::array();

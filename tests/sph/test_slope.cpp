@@ -185,3 +185,42 @@ TEST(Slope, BadKeysNameFileKeyAndExpectation) {
   j["materials"]["soil"]["conductivity_factor"] = 0.0;
   expect_rejected(j, "materials.soil.conductivity_factor");
 }
+
+TEST(Slope, ImplicitWaterInTheUndrainedSplitMatchesExplicitWithPhaseChange) {
+  // The same 20 s of the tiny slope (surface thaw: phase change, ponding, the impermeable thaw
+  // front, Cs_u where pl < 0) with one mechanical step per macro step and a common 0.25 s step:
+  // explicit water with the -f div v_s source against implicit water in the undrained split.
+  // They differ by forward against backward Euler in the flow only.
+  auto run_with = [](const char* integ) {
+    json j = tiny();
+    j["hydraulic"]["integrator"] = integ;
+    j["hydraulic"]["dt_max_s"] = 0.25;
+    j["coupling"]["mechanical_steps"] = 1;
+    j["coupling"].erase("checkpoint_interval_s");
+    auto m = build(j);
+    RunOptions ro;
+    ro.progress = false;
+    run(*m, ro);
+    return m;
+  };
+  const auto e = run_with("explicit"), i = run_with("implicit");
+  const std::size_t n = e->P().n_real;
+  ASSERT_EQ(n, i->P().n_real);
+  double d_pl = 0.0, range = 0.0, d_u = 0.0, u_max = 0.0;
+  const MechFields &Fe = e->mech->fields(), &Fi = i->mech->fields();
+  for (std::size_t k = 0; k < n; ++k) {
+    d_pl = std::max(d_pl, std::abs(e->hydro->pl[k] - i->hydro->pl[k]));
+    range = std::max(range, std::abs(e->hydro->pl[k]));
+    const double ue = std::hypot(Fe.u[0][k], Fe.u[1][k]);
+    d_u = std::max(d_u, std::hypot(Fe.u[0][k] - Fi.u[0][k], Fe.u[1][k] - Fi.u[1][k]));
+    u_max = std::max(u_max, ue);
+  }
+  std::printf(
+      "explicit vs implicit split: max |d pl| = %.3g Pa of %.3g, max |d u| = %.3g m of %.3g\n",
+      d_pl, range, d_u, u_max);
+  RecordProperty("pl_difference_over_range", d_pl / range);
+  RecordProperty("u_difference_over_max", d_u / u_max);
+  EXPECT_GT(u_max, 0.0);
+  EXPECT_LT(d_pl / range, 1e-4);  // measured 2.7e-6
+  EXPECT_LT(d_u / u_max, 0.05);  // measured 0.016 (the solid steps differ: Kw)
+}

@@ -49,10 +49,13 @@ class HydraulicKernel {
   // storage term exactly as the update applies it, eq. 70's Cs_u included).
   double water_mass(const std::vector<double>& Sr) const;
   void apply_mirrors(std::vector<double>& p) const;
-  // Per real particle, the pore pressure's undrained response to the solid's volumetric strain,
-  // f / C (Pa), from the storage and the source factor of the flow equation; 0 where pl is
-  // held (ponding, drained) or the water is incompressible.
-  void undrained_moduli(std::vector<double>& M) const;
+  // Undrained split (coupled implicit water). begin_undrained: per real particle the pore
+  // pressure's undrained response to the solid's volumetric strain, f / C (Pa; 0 where pl is
+  // held or C = 0), with C the storage at p^n, kept for the step. end_undrained: takes the
+  // pressures the mechanics reached (p*), books the storage C (p* - p^n), and makes the next
+  // implicit_step start from p* with that same C.
+  void begin_undrained(std::vector<double>& M);
+  void end_undrained(const std::vector<double>& p_star);
 
   std::vector<double> pl, pl_prev, pl_init, k;  // Pa, Pa, Pa, m/s
   std::vector<std::uint8_t> frozen, fixed;
@@ -83,6 +86,8 @@ class HydraulicKernel {
   std::vector<std::uint8_t> mode_, ponding_;
   std::vector<double> drained_pl_, Sr_;
   std::vector<double> work_, star_;
+  std::vector<double> split_C_;  // storage at p^n of an undrained step (begin_undrained)
+  bool split_ = false;           // the next implicit_step uses split_C_
 };
 
 }  // namespace casmf::sph

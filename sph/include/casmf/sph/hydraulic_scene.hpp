@@ -43,10 +43,10 @@ struct HydraulicSpec {
   int sweeps = 1;                   // TPI relaxation sweeps per step (rigid scenes)
   bool tpi_storage_pstar = false;   // true: the printed eq. 76 storage C p*_i / dt
   double linear_tolerance = 1e-10;  // implicit: relative residual of the linear solve
-  double Kl = 0.0;                  // water bulk modulus, Pa; 0: incompressible (TPI only)
-  double g = 9.81;                  // m/s^2
-  double rho_l = 1000.0;            // kg/m^3 (gamma_w = rho_l g)
-  double Cs_u = 4e-6;               // eq. 70 storage added when pl < 0, 1/Pa
+  double Kl = 0.0;  // water bulk modulus, Pa; 0: incompressible (TPI; implicit without mechanics)
+  double g = 9.81;  // m/s^2
+  double rho_l = 1000.0;  // kg/m^3 (gamma_w = rho_l g)
+  double Cs_u = 4e-6;     // eq. 70 storage added when pl < 0, 1/Pa
   bool negative_pressure_stabilisation = true;
   double dT_tol = 0.0;                       // frozen when T < Tf - dT_tol, K
   bool thaw_front_impermeable = false;       // T-e
