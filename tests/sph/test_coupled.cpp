@@ -78,7 +78,7 @@ TEST(CoupledThermoelastic, PressureDisplacementAndTemperatureWithin2Percent) {
   EXPECT_LT(r.at("max_e_T").get<double>(), 0.02);
 }
 
-TEST(CoupledThermoelastic, ImplicitWaterInTheUndrainedSplitWithin2Percent) {
+TEST(CoupledThermoelastic, ImplicitWaterInTheUndrainedSplitMatchesTheClosedFormWithStorage) {
   // Kl = n M (c_v halves), ten mechanical steps per macro step, time scaling 4: the pore
   // pressure's own undrained response is carried by the solid step by step, the solve lets it flow
   const std::string f = "scenes/thermoelastic_consolidation_implicit.json";
