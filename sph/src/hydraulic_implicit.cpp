@@ -2,11 +2,12 @@
 // p^{n+1}, assembled as one sparse system over the real particles and solved once per step.
 // Mirrors enter through their sources (a head copy is phi_src, a drained mirror 2 pl_d - p_src),
 // so the matrix carries the boundary conditions exactly. The first-order correction E is linear
-// in phi and goes into the matrix too, which makes it non-symmetric: BiCGSTAB with an incomplete
-// LU, and a direct SparseLU when the iteration stalls. Coupled to the explicit solid, the
-// pressure's response to a step's volume change is bounded by the storage, Kl/n per unit strain,
-// which the solid's step already resolves (Mechanics::set_pore_modulus); incompressible water
-// has no such bound and is refused there (hydraulic_scene.cpp).
+// in phi and goes into the matrix too, which makes it non-symmetric: BiCGSTAB with a diagonal
+// preconditioner, with an incomplete LU when that stalls, and a direct SparseLU after that. Coupled
+// to the explicit solid, the pressure's response to a step's volume change is bounded by the
+// storage, Kl/n per unit strain, which the solid's step already resolves
+// (Mechanics::set_pore_modulus); incompressible water has no such bound and is refused there
+// (hydraulic_scene.cpp).
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <algorithm>
@@ -117,15 +118,30 @@ void HydraulicKernel::implicit_step(double dt) {
   Amat.makeCompressed();
 
   Eigen::VectorXd x;
-  Eigen::BiCGSTAB<SpMat, Eigen::IncompleteLUT<double>> it;
-  it.setTolerance(s_.linear_tolerance);
-  it.setMaxIterations(400);
-  it.compute(Amat);
-  bool ok = it.info() == Eigen::Success;
-  if (ok) {
+  // Jacobi first (cheap: frozen rows are diagonal, storage dominates most others), then an
+  // incomplete LU, then SparseLU
+  bool ok = false;
+  {
+    Eigen::BiCGSTAB<SpMat> it;
+    it.setTolerance(s_.linear_tolerance);
+    it.setMaxIterations(300);
+    it.compute(Amat);
     x = it.solveWithGuess(b, guess);
     ok = it.info() == Eigen::Success && x.allFinite();
     if (ok) linear_iterations += it.iterations();
+  }
+  if (!ok) {
+    Eigen::BiCGSTAB<SpMat, Eigen::IncompleteLUT<double>> it;
+    it.setTolerance(s_.linear_tolerance);
+    it.setMaxIterations(400);
+    it.compute(Amat);
+    ok = it.info() == Eigen::Success;
+    if (ok) {
+      x = it.solveWithGuess(b, guess);
+      ok = it.info() == Eigen::Success && x.allFinite();
+      if (ok) linear_iterations += it.iterations();
+    }
+    ++ilu_solves;
   }
   if (!ok) {  // direct fallback
     Eigen::SparseLU<SpMat> lu;

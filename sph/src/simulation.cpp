@@ -402,6 +402,7 @@ RunResult run(Model& m, const RunOptions& o) {
           {"iterations_mean", m.hydro->linear_solves > 0 ? double(m.hydro->linear_iterations) /
                                                                double(m.hydro->linear_solves)
                                                          : 0.0},
+          {"incomplete_lu_solves", m.hydro->ilu_solves},
           {"direct_fallbacks", m.hydro->direct_fallbacks},
           {"relative_residual_max", m.hydro->linear_residual_max}};
   }

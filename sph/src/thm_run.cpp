@@ -200,7 +200,8 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
     w.add("water.scalars", std::vector<double>{W.inflow_volume, W.stored_volume, W.mass0});
     w.add("water.sweeps", std::int64_t{W.sweeps_done});
     w.add("water.linear", std::vector<double>{double(W.linear_solves), double(W.linear_iterations),
-                                              double(W.direct_fallbacks), W.linear_residual_max});
+                                              double(W.ilu_solves), double(W.direct_fallbacks),
+                                              W.linear_residual_max});
   }
   m.mech->save(w);
   w.write(path);
@@ -255,9 +256,10 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
     W.inflow_volume = sc[0], W.stored_volume = sc[1], W.mass0 = sc[2];
     r.get("water.sweeps", v), W.sweeps_done = long(v);
     std::vector<double> lin;
-    r.get("water.linear", lin, 4);
+    r.get("water.linear", lin, 5);
     W.linear_solves = long(lin[0]), W.linear_iterations = long(lin[1]);
-    W.direct_fallbacks = long(lin[2]), W.linear_residual_max = lin[3];
+    W.ilu_solves = long(lin[2]), W.direct_fallbacks = long(lin[3]);
+    W.linear_residual_max = lin[4];
   }
   m.mech->load(r);
   // the heat/water geometry as it was last built, then the current positions and volumes

@@ -165,17 +165,20 @@ TEST(CoupledScene, BadKeysAreNamed) {
   }
 }
 
-TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
-  json j = consolidation_column(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02, 0.04},
-                                5.243);
+class CoupledRestart : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
+  const std::string file = std::string("scenes/") + GetParam() + ".json";
+  json j = consolidation_column(read(file), 0.2, {0.02, 0.04}, 5.243);
   const double t_end = j["time"]["end_s"].get<double>();
   j["coupling"]["checkpoint_interval_s"] = 0.5 * t_end;
   j["coupling"]["adaptive_scaling"] = {{"v_rms_m_s", 1e-9}, {"quiet_steps", 3}};
   j["coupling"]["time_scaling_max"] = 2.0;
   // one folder per process: ctest runs and other checkouts may run this test at the same time
-  const std::string base = ::testing::TempDir() + "casmf_restart_" + std::to_string(::getpid());
+  const std::string base =
+      ::testing::TempDir() + "casmf_restart_" + GetParam() + "_" + std::to_string(::getpid());
   std::filesystem::remove_all(base);
-  const Scene s = scene_from_json(j, data("scenes/thermoelastic_consolidation.json"), {});
+  const Scene s = scene_from_json(j, data(file), {});
   auto fields = [](const Model& m) {
     std::vector<double> v = m.hydro->pl;
     for (double x : m.mech->fields().u[1]) v.push_back(x);
@@ -205,6 +208,9 @@ TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
     if (fa[i] != fb[i]) ++differ, first = std::min(first, i);
   EXPECT_EQ(differ, 0u) << "first at " << first << " of " << fa.size() << ": "
                         << (first < fa.size() ? fa[first] - fb[first] : 0.0);
+  if (ra.summary["hydraulic"].contains("linear_solver"))  // the counters carry across too
+    EXPECT_EQ(ra.summary["hydraulic"]["linear_solver"]["solves"],
+              rb.summary["hydraulic"]["linear_solver"]["solves"]);
   // the automatic time scaling grew before the checkpoint and carries across it
   EXPECT_GT(ra.summary["coupled"]["time_scaling"]["max"].get<double>(), 1.0);
   // a corrupted checkpoint is refused with its name
@@ -217,6 +223,11 @@ TEST(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
   o.out_dir = base + "/c";
   EXPECT_THROW(run(*c, o), InputError);
 }
+
+// TPI (p^{n-1} in the checkpoint) and implicit water in the undrained split (solver counters)
+INSTANTIATE_TEST_SUITE_P(Water, CoupledRestart,
+                         ::testing::Values("thermoelastic_consolidation",
+                                           "thermoelastic_consolidation_implicit"));
 
 // A saturated elastic column under gravity with a hydrostatic pore pressure (water table at the
 // drained top, impermeable bottom): after the gravity-loading stage it stays at rest and the

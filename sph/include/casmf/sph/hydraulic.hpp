@@ -38,8 +38,8 @@ class HydraulicKernel {
                         const std::vector<std::uint8_t>& frozen_old, double dt);
   void explicit_step(double dt);
   void tpi_step(double dt);
-  // Backward Euler: every pair term at p^{n+1}, one sparse solve (BiCGSTAB with an incomplete
-  // LU, SparseLU if it stalls); no step limit.
+  // Backward Euler: every pair term at p^{n+1}, one sparse solve (BiCGSTAB, Jacobi then an
+  // incomplete LU, SparseLU if both stall); no step limit.
   void implicit_step(double dt);
   void shepard();
   // Largest stable explicit step C_CFL * min gamma_w C h^2 / k (design page, corrected eq. 64).
@@ -64,7 +64,7 @@ class HydraulicKernel {
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m
   double stored_volume = 0.0;      // sum of V C dpl, m^3 per m
   long sweeps_done = 0;
-  long linear_solves = 0, linear_iterations = 0, direct_fallbacks = 0;
+  long linear_solves = 0, linear_iterations = 0, ilu_solves = 0, direct_fallbacks = 0;
   double linear_residual_max = 0.0;  // largest relative residual of an accepted solve
   double wall_s = 0.0;               // time spent in the pore-water updates (set by the time loop)
   double mass0 = 0.0;                // water_mass at the start of the run
