@@ -208,9 +208,10 @@ TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
     if (fa[i] != fb[i]) ++differ, first = std::min(first, i);
   EXPECT_EQ(differ, 0u) << "first at " << first << " of " << fa.size() << ": "
                         << (first < fa.size() ? fa[first] - fb[first] : 0.0);
-  if (ra.summary["hydraulic"].contains("linear_solver"))  // the counters carry across too
+  if (ra.summary["hydraulic"].contains("linear_solver")) {  // the counters carry across too
     EXPECT_EQ(ra.summary["hydraulic"]["linear_solver"]["solves"],
               rb.summary["hydraulic"]["linear_solver"]["solves"]);
+  }
   // the automatic time scaling grew before the checkpoint and carries across it
   EXPECT_GT(ra.summary["coupled"]["time_scaling"]["max"].get<double>(), 1.0);
   // a corrupted checkpoint is refused with its name
