@@ -113,7 +113,7 @@ def scene(soil, variant, slope="steep"):
         "initial": {"T_C": -5.0},
         # implicit pore water (backward Euler in the undrained split) instead of the paper's
         # explicit update: the same histories on the quick clay scene (Middle |u| at 30 min
-        # within 1 %, failure at 524 s against 532 s) without the explicit limit of the thawed
+        # within 3 %, failure at 524 s against 532 s) without the explicit limit of the thawed
         # soil (0.65 s at dx 0.3 where pl > 0); docs/slope-scenes.md
         "hydraulic": {
             "integrator": "implicit",
