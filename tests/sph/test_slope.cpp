@@ -222,5 +222,5 @@ TEST(Slope, ImplicitWaterInTheUndrainedSplitMatchesExplicitWithPhaseChange) {
   RecordProperty("u_difference_over_max", d_u / u_max);
   EXPECT_GT(u_max, 0.0);
   EXPECT_LT(d_pl / range, 1e-4);  // measured 2.7e-6
-  EXPECT_LT(d_u / u_max, 0.05);  // measured 0.016 (the solid steps differ: Kw)
+  EXPECT_LT(d_u / u_max, 0.05);   // measured 0.016 (the solid steps differ: Kw)
 }
