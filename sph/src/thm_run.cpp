@@ -82,6 +82,20 @@ void rebuild_geometry(Model& m) {
 
 }  // namespace
 
+namespace {
+
+// The pore water's largest stiffness on the solid, Kl / n of the least porous material: the
+// stress carries Sr pl, and Sr f / C = (Sr + eta (1 - Sr)) Kl / n <= Kl / n (Cs_u only lowers
+// it), so no state stiffens the solid beyond this.
+double pore_modulus_bound(const Scene& sc) {
+  double n_min = 1.0;
+  for (const HeatMaterial& hm : sc.materials)
+    if (hm.porosity > 0.0) n_min = std::min(n_min, hm.porosity);
+  return sc.hydraulic && sc.hydraulic->Kl > 0.0 ? sc.hydraulic->Kl / n_min : 0.0;
+}
+
+}  // namespace
+
 void build_coupled(Model& m) {
   const Particles<2>& P = m.P();
   auto s = std::make_unique<Model>();
@@ -97,13 +111,10 @@ void build_coupled(Model& m) {
   Q.n_real = P.n_real;
   m.solid = std::move(s);
   m.mech = std::make_unique<Mechanics>(*m.solid);
+  // explicit water holds pl through the solid steps but its waves are undrained all the same
   const Scene& sc = m.scene;
-  if (sc.hydraulic && sc.hydraulic->integrator == "explicit" && sc.hydraulic->Kl > 0.0) {
-    double n_min = 1.0;
-    for (const HeatMaterial& hm : sc.materials)
-      if (hm.porosity > 0.0) n_min = std::min(n_min, hm.porosity);
-    m.mech->set_pore_modulus(sc.hydraulic->Kl / n_min);
-  }
+  if (sc.hydraulic && sc.hydraulic->integrator == "explicit")
+    m.mech->set_pore_modulus(pore_modulus_bound(sc));
 }
 
 namespace {
@@ -293,7 +304,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     Mechanics& m;
     ~UndrainedGuard() { m.set_undrained(nullptr); }
   } guard{mech};
-  if (undrained) mech.set_undrained(&und);
+  if (undrained) mech.set_undrained(&und);  // the undrained split (thm step below)
   const MirrorMap mirrors = mirror_map(P, s.dx);
   std::vector<double> r, Sr_old, T_old(n), div(n, 0.0);
   std::vector<std::uint8_t> frozen_old;
@@ -332,6 +343,9 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     F.T_n.assign(Nm, kZeroCelsius + s.T0_C);
     F.T_np1 = F.T_n;
   }
+  // implicit water: the solid feels its undrained pore stiffness from t = 0 (not in the gravity
+  // stage above, which holds pl)
+  if (undrained) mech.set_pore_modulus(pore_modulus_bound(s));
   const std::size_t fprobe = cs.failure ? probe_particle(m, cs.failure->probe) : 0;
   if (o.restart.empty() && cs.failure) ls.u_prev[0] = F.u[0][fprobe], ls.u_prev[1] = F.u[1][fprobe];
   S_history.emplace_back(ls.t, ls.S);
@@ -341,15 +355,6 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   while (k < times.size() && times[k] <= ls.t * (1.0 + 1e-14)) ++k;  // restart: events passed
   res.steps = ls.steps;
   while (k < times.size()) {
-    // implicit water: the undrained split (the solid carries its own pore-pressure response);
-    // the solid CFL takes the stiffest Sr f/C of the state at the start of the step (the stress
-    // carries Sr pl), the moduli themselves are taken after the heat step below
-    if (undrained) {
-      W->begin_undrained(und);
-      double Kw = 0.0;
-      for (std::size_t i = 0; i < n; ++i) Kw = std::max(Kw, H.Sr[i] * und[i]);
-      mech.set_pore_modulus(Kw);
-    }
     const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
     double dt = std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
     auto c0 = Clock::now();
