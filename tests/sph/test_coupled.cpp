@@ -18,6 +18,7 @@
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "test_data.hpp"
 
 using namespace casmf;
 using namespace casmf::sph;
@@ -25,14 +26,9 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string data(const std::string& rel) {
-  return std::string(CASMF_DATA_DIR) + "/" + rel;
-}
-
-json read(const std::string& rel) {
-  std::ifstream f(data(rel));
-  return json::parse(f, nullptr, true, true);
-}
+using test::expect_error_naming;
+const auto data = test::data_path;
+const auto read_json = test::read_data_json;
 
 json run_scene(const json& j, const std::string& name) {
   auto m = build_model(scene_from_json(j, data("scenes/" + name), {}));
@@ -48,9 +44,9 @@ const double kCvIncompressible = 4e-3 * kM / 9810.0;
 
 TEST(CoupledTerzaghi, ExplicitWithArtificialKlWithin2Percent) {
   const double cv = kCvIncompressible / 2.0;  // n/Kl = 1/M: the storage doubles
-  const json s =
-      run_scene(consolidation_column(read("scenes/terzaghi_explicit.json"), 0.1, {0.1, 0.5}, cv),
-                "terzaghi_explicit.json");
+  const json s = run_scene(
+      consolidation_column(read_json("scenes/terzaghi_explicit.json"), 0.1, {0.1, 0.5}, cv),
+      "terzaghi_explicit.json");
   const json& r = s.at("consolidation_reference");
   EXPECT_NEAR(r.at("c_v_m2_s").get<double>(), cv, 1e-6 * cv);
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
@@ -61,7 +57,7 @@ TEST(CoupledTerzaghi, ExplicitWithArtificialKlWithin2Percent) {
 
 TEST(CoupledTerzaghi, TpiIncompressibleWithin2Percent) {
   const json s = run_scene(
-      consolidation_column(read("scenes/terzaghi.json"), 0.1, {0.1, 0.5}, kCvIncompressible),
+      consolidation_column(read_json("scenes/terzaghi.json"), 0.1, {0.1, 0.5}, kCvIncompressible),
       "terzaghi.json");
   const json& r = s.at("consolidation_reference");
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
@@ -69,9 +65,10 @@ TEST(CoupledTerzaghi, TpiIncompressibleWithin2Percent) {
 }
 
 TEST(CoupledThermoelastic, PressureDisplacementAndTemperatureWithin2Percent) {
-  const json s = run_scene(consolidation_column(read("scenes/thermoelastic_consolidation.json"),
-                                                0.1, {0.1, 0.5}, kCvIncompressible),
-                           "thermoelastic_consolidation.json");
+  const json s =
+      run_scene(consolidation_column(read_json("scenes/thermoelastic_consolidation.json"), 0.1,
+                                     {0.1, 0.5}, kCvIncompressible),
+                "thermoelastic_consolidation.json");
   const json& r = s.at("consolidation_reference");
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
   EXPECT_LT(r.at("max_e_uy").get<double>(), 0.02);
@@ -83,7 +80,7 @@ TEST(CoupledThermoelastic, ImplicitWaterInTheUndrainedSplitMatchesTheClosedFormW
   // pressure's own undrained response is carried by the solid step by step, the solve lets it flow
   const std::string f = "scenes/thermoelastic_consolidation_implicit.json";
   const double cv = kCvIncompressible / 2.0;
-  const json s = run_scene(consolidation_column(read(f), 0.1, {0.1, 0.5}, cv), f);
+  const json s = run_scene(consolidation_column(read_json(f), 0.1, {0.1, 0.5}, cv), f);
   const json& r = s.at("consolidation_reference");
   EXPECT_NEAR(r.at("c_v_m2_s").get<double>(), cv, 1e-6 * cv);
   EXPECT_LT(r.at("max_e_pl").get<double>(), 0.02);
@@ -102,19 +99,14 @@ TEST(CoupledThermoelastic, ImplicitWaterInTheUndrainedSplitMatchesTheClosedFormW
 
 TEST(CoupledThermoelastic, ImplicitIncompressibleWaterIsRefused) {
   const std::string f = "scenes/thermoelastic_consolidation_implicit.json";
-  json j = consolidation_column(read(f), 0.2, {0.02}, kCvIncompressible);
+  json j = consolidation_column(read_json(f), 0.2, {0.02}, kCvIncompressible);
   j["hydraulic"].erase("Kl_Pa");
-  try {
-    build_model(scene_from_json(j, data(f), {}));
-    ADD_FAILURE() << "incompressible implicit water with mechanics was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("Kl_Pa"), std::string::npos) << e.what();
-  }
+  expect_error_naming<InputError>([&] { build_model(scene_from_json(j, data(f), {})); }, "Kl_Pa");
 }
 
 TEST(CoupledThreads, OneAndTwoThreadsGiveIdenticalFields) {
-  json j =
-      consolidation_column(read("scenes/thermoelastic_consolidation.json"), 0.2, {0.02}, 5.243);
+  json j = consolidation_column(read_json("scenes/thermoelastic_consolidation.json"), 0.2, {0.02},
+                                5.243);
   const std::int64_t saved = parallel_threshold;
   parallel_threshold = 0;
   std::vector<double> pl[2], uy[2], T[2];
@@ -139,37 +131,24 @@ TEST(CoupledThreads, OneAndTwoThreadsGiveIdenticalFields) {
 }
 
 TEST(CoupledScene, BadKeysAreNamed) {
-  json j = read("scenes/terzaghi.json");
+  json j = read_json("scenes/terzaghi.json");
   j["coupling"]["mechanical_steps"] = 0;
-  try {
-    scene_from_json(j, "t.json", {});
-    FAIL() << "accepted mechanical_steps = 0";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("coupling.mechanical_steps"), std::string::npos);
-  }
-  j = read("scenes/terzaghi.json");
+  expect_error_naming<InputError>([&] { scene_from_json(j, "t.json", {}); },
+                                  "coupling.mechanical_steps");
+  j = read_json("scenes/terzaghi.json");
   j["mechanical"]["surcharge"].erase("pressure_Pa");
-  try {
-    scene_from_json(j, "t.json", {});
-    FAIL() << "accepted a surcharge without pressure";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("surcharge.pressure_Pa"), std::string::npos);
-  }
-  j = read("scenes/freezing_column.json");
+  expect_error_naming<InputError>([&] { scene_from_json(j, "t.json", {}); },
+                                  "surcharge.pressure_Pa");
+  j = read_json("scenes/freezing_column.json");
   j["coupling"] = json::object();
-  try {
-    scene_from_json(j, "t.json", {});
-    FAIL() << "accepted coupling without mechanics";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("coupling"), std::string::npos);
-  }
+  expect_error_naming<InputError>([&] { scene_from_json(j, "t.json", {}); }, "coupling");
 }
 
 class CoupledRestart : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
   const std::string file = std::string("scenes/") + GetParam() + ".json";
-  json j = consolidation_column(read(file), 0.2, {0.02, 0.04}, 5.243);
+  json j = consolidation_column(read_json(file), 0.2, {0.02, 0.04}, 5.243);
   const double t_end = j["time"]["end_s"].get<double>();
   j["coupling"]["checkpoint_interval_s"] = 0.5 * t_end;
   j["coupling"]["adaptive_scaling"] = {{"v_rms_m_s", 1e-9}, {"quiet_steps", 3}};

@@ -12,6 +12,7 @@
 #include "casmf/io/material.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "test_data.hpp"
 
 using namespace casmf;
 using namespace casmf::sph;
@@ -19,9 +20,7 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string data(const std::string& rel) {
-  return std::string(CASMF_DATA_DIR) + "/" + rel;
-}
+const auto data = test::data_path;
 
 Scene scene_of(const json& j) {
   return scene_from_json(j, data("scenes/test_mechanics.json"), {});

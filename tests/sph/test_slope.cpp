@@ -11,6 +11,7 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "test_data.hpp"
 
 using namespace casmf;
 using namespace casmf::sph;
@@ -18,13 +19,10 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string data(const std::string& rel) {
-  return std::string(CASMF_DATA_DIR) + "/" + rel;
-}
+const auto data = test::data_path;
 
 json tiny() {
-  std::ifstream f(data("scenes/slope_tiny.json"));
-  return json::parse(f, nullptr, true, true);
+  return test::read_data_json("scenes/slope_tiny.json");
 }
 
 std::unique_ptr<Model> build(const json& j, SceneOverrides o = {}) {
@@ -32,12 +30,7 @@ std::unique_ptr<Model> build(const json& j, SceneOverrides o = {}) {
 }
 
 void expect_rejected(const json& j, const std::string& key) {
-  try {
-    build(j);
-    FAIL() << "accepted a scene with a bad " << key;
-  } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-  }
+  test::expect_error_naming([&] { build(j); }, key);
 }
 
 // material indices by name (the scene reader orders materials by name)
