@@ -86,9 +86,12 @@ int check_coupled(sph::Model& m) {
   const double dt_m = c.dt_m > 0.0 ? c.dt_m : mech.stable_dt();
   const sph::StepLimits L = sph::step_limits(m);
   const bool tpi = m.hydro && s.hydraulic->integrator == "tpi";
+  const bool water_explicit = m.hydro && s.hydraulic->integrator == "explicit";
+  const bool heat_implicit = s.integrator == "implicit";
   const double water = m.hydro && !tpi ? m.hydro->explicit_limit(m.h) : INFINITY;
-  double dt_h = std::min({c.dt_h_max, c.scale_max * c.mech_steps * dt_m, water});
-  if (s.thermal) dt_h = std::min(dt_h, L.dt);
+  double dt_h = std::min(c.dt_h_max, c.scale_max * c.mech_steps * dt_m);
+  if (water_explicit) dt_h = std::min(dt_h, water);
+  if (s.thermal && !heat_implicit) dt_h = std::min(dt_h, L.dt);
   const double nsub = dt_h <= c.mech_steps * dt_m ? std::ceil(dt_h / dt_m - 1e-9) : c.mech_steps;
   const auto t0 = Clock::now();
   for (int k = 0; k < 3; ++k) mech.step(dt_m);
@@ -100,9 +103,11 @@ int check_coupled(sph::Model& m) {
       "%zu driven, %zu no-slip, %zu free-slip, %zu load\n",
       m.P().n_real, m.built.n_mirror, m.built.n_dummy, count[0], count[1], count[2], count[3],
       count[4]);
-  std::printf("time-step limits (s): solid %.4g, water %s (%s), heat %s\n", dt_m,
+  std::printf("time-step limits (s): solid %.4g, water %s (%s), heat %s (%s)\n", dt_m,
               lim(water).c_str(), m.hydro ? s.hydraulic->integrator.c_str() : "no hydraulics",
-              s.thermal ? lim(L.dt).c_str() : "n/a (no heat)");
+              s.thermal ? lim(L.dt).c_str() : "n/a", s.thermal ? s.integrator.c_str() : "no heat");
+  if (water_explicit || (s.thermal && !heat_implicit))
+    std::printf("explicit limits bind the macro step; implicit ones only show how far it goes\n");
   const double macro = std::ceil(s.end_s / dt_h);
   std::printf(
       "macro step %.4g s with %.0f mechanical steps (time scaling %.3g); projected %.0f "

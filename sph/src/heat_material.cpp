@@ -49,29 +49,30 @@ double gauss3(F f, double a, double b) {
 }  // namespace
 
 double HeatMaterial::enthalpy(double T_K) const {
-  const double T0 = kZeroCelsius;
-  if (!mixture) {
-    // integral of rho_c dT: rho_c is constant in the constant model
-    return rho_c * (T_K - T0);
-  }
+  return enthalpy_change(kZeroCelsius, T_K);
+}
+
+double HeatMaterial::enthalpy_change(double T_a, double T_b) const {
+  // integral of rho_c dT: rho_c is constant in the constant model
+  if (!mixture) return rho_c * (T_b - T_a);
   // sensible part by composite quadrature (sub-intervals much narrower than the band), the
   // latent part in closed form: d/dSr [Lf n rl ri/(rl - ri) ln(rl Sr + ri Si)] = Lf eps.
   const double band = std::min(band_K(), 1.0);
-  const int n = std::max(1, int(std::ceil(std::abs(T_K - T0) / (band / 16.0))));
-  const double dT = (T_K - T0) / n;
+  const int n = std::max(1, int(std::ceil(std::abs(T_b - T_a) / (band / 16.0))));
+  const double dT = (T_b - T_a) / n;
   auto c = [&](double T) {
     const double Sr = has_curve ? curve.from_temperature(T).Sr : 1.0;
     return props.heat_capacity(porosity, Sr);
   };
   double e = 0.0;
-  for (int k = 0; k < n; ++k) e += gauss3(c, T0 + k * dT, T0 + (k + 1) * dT);
+  for (int k = 0; k < n; ++k) e += gauss3(c, T_a + k * dT, T_a + (k + 1) * dT);
   if (has_curve) {
     const double rl = props.rho_l, ri = props.rho_i, n_ = porosity;
     auto latent = [&](double Sr) {
       if (std::abs(rl - ri) < 1e-9 * rl) return curve.cc.Lf * n_ * rl * Sr;
       return curve.cc.Lf * n_ * rl * ri / (rl - ri) * std::log(rl * Sr + ri * (1.0 - Sr));
     };
-    e += latent(curve.from_temperature(T_K).Sr) - latent(curve.from_temperature(T0).Sr);
+    e += latent(curve.from_temperature(T_b).Sr) - latent(curve.from_temperature(T_a).Sr);
   }
   return e;
 }

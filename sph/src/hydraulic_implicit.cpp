@@ -2,14 +2,11 @@
 // p^{n+1}, assembled as one sparse system over the real particles and solved once per step.
 // Mirrors enter through their sources (a head copy is phi_src, a drained mirror 2 pl_d - p_src),
 // so the matrix carries the boundary conditions exactly. The first-order correction E is linear
-// in phi and goes into the matrix too, which makes it non-symmetric: BiCGSTAB with a diagonal
-// preconditioner, with an incomplete LU when that stalls, and a direct SparseLU after that. Coupled
+// in phi and goes into the matrix too, which makes it non-symmetric (solve_sparse). Coupled
 // to the explicit solid, the pressure's response to a step's volume change is bounded by the
 // storage, Kl/n per unit strain, which the solid's step already resolves
 // (Mechanics::set_pore_modulus); incompressible water has no such bound and is refused there
 // (hydraulic_scene.cpp).
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -47,7 +44,6 @@ void HydraulicKernel::end_undrained(const std::vector<double>& p_star) {
 }
 
 void HydraulicKernel::implicit_step(double dt) {
-  using SpMat = Eigen::SparseMatrix<double>;
   const std::size_t n = P_.n_real;
   const double gw = s_.gamma_w(), gh = s_.head_gamma();
   std::vector<Eigen::Triplet<double>> trip;
@@ -117,52 +113,10 @@ void HydraulicKernel::implicit_step(double dt) {
   Amat.setFromTriplets(trip.begin(), trip.end());
   Amat.makeCompressed();
 
-  Eigen::VectorXd x;
-  // Jacobi first (cheap: frozen rows are diagonal, storage dominates most others), then an
-  // incomplete LU, then SparseLU
-  bool ok = false;
-  {
-    Eigen::BiCGSTAB<SpMat> it;
-    it.setTolerance(s_.linear_tolerance);
-    it.setMaxIterations(300);
-    it.compute(Amat);
-    x = it.solveWithGuess(b, guess);
-    ok = it.info() == Eigen::Success && x.allFinite();
-    if (ok) linear_iterations += it.iterations();
-  }
-  if (!ok) {
-    Eigen::BiCGSTAB<SpMat, Eigen::IncompleteLUT<double>> it;
-    it.setTolerance(s_.linear_tolerance);
-    it.setMaxIterations(400);
-    it.compute(Amat);
-    ok = it.info() == Eigen::Success;
-    if (ok) {
-      x = it.solveWithGuess(b, guess);
-      ok = it.info() == Eigen::Success && x.allFinite();
-      if (ok) linear_iterations += it.iterations();
-    }
-    ++ilu_solves;
-  }
-  if (!ok) {  // direct fallback
-    Eigen::SparseLU<SpMat> lu;
-    lu.compute(Amat);
-    if (lu.info() != Eigen::Success)
-      throw std::runtime_error(
-          "the implicit pore-water system is singular (" + lu.lastErrorMessage() +
-          "): incompressible water in a domain without a drained boundary has no unique "
-          "pressure; give a drained boundary or a water bulk modulus Kl_Pa");
-    x = lu.solve(b);
-    ++direct_fallbacks;
-  }
-  // residual relative to |b|, floored at the residual of a 1 Pa error on every diagonal (a
-  // right-hand side of zero, incompressible water at rest, has the answer 0 and |b| = 0)
-  const double floor = Amat.diagonal().norm() * 1.0;
-  const double res = (Amat * x - b).norm() / std::max(b.norm(), floor);
-  if (!x.allFinite() || res > std::min(1e3 * s_.linear_tolerance, 1e-6))
-    throw std::runtime_error("the implicit pore-water solve did not converge (relative residual " +
-                             std::to_string(res) + ")");
-  linear_residual_max = std::max(linear_residual_max, res);
-  ++linear_solves;
+  const Eigen::VectorXd x = solve_sparse(
+      Amat, b, guess, s_.linear_tolerance, linear, "the implicit pore-water system",
+      ": incompressible water in a domain without a drained boundary has no unique pressure; "
+      "give a drained boundary or a water bulk modulus Kl_Pa");
 
   const std::vector<double> p_old(pl.begin(), pl.begin() + std::int64_t(n));
   pl_prev = pl;

@@ -184,11 +184,14 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
       f.fail("type", "freezing_column_fv needs one mixture material with a freezing curve");
     h.reference = ref;
   }
-  if (s.integrator != "explicit" || s.enthalpy_form || s.scheme != "euler")
-    r.fail("integrator",
-           "rigid thermal-hydraulic scenes advance heat by explicit Euler in the apparent-"
-           "capacity form (time.integrator \"explicit\", scheme \"euler\", latent_heat "
-           "\"apparent\")");
+  // (time.integrator "implicit" is checked with the physics, in scene.cpp)
+  if ((s.integrator != "explicit" && s.integrator != "implicit") || s.enthalpy_form ||
+      s.scheme != "euler")
+    root.object("time").fail(
+        "integrator",
+        "scenes with water advance heat by explicit Euler in the apparent-capacity form "
+        "(time.integrator \"explicit\", scheme \"euler\", latent_heat \"apparent\") or, "
+        "coupled to the mechanics, by backward Euler (\"implicit\")");
   s.hydraulic = h;
 }
 

@@ -414,13 +414,22 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   // time
   {
     const JsonReader t = req_object(r, "time", "the time object");
-    t.only({"end_s", "integrator", "scheme", "rk3_factor", "cfl", "max_dT_K", "rtol", "atol_K",
-            "output_times_s", "probe_interval_s", "vtu_interval_s"});
+    t.only({"end_s", "integrator", "scheme", "rk3_factor", "cfl", "max_dT_K", "dt_s",
+            "newton_tol_K", "rtol", "atol_K", "output_times_s", "probe_interval_s",
+            "vtu_interval_s"});
     s.end_s = ov.end_s ? *ov.end_s : req_positive(t, "end_s", "the end time (s)");
     s.integrator = ov.integrator ? *ov.integrator
-                                 : t.string("integrator", "\"explicit\" or \"cvode\"", "explicit");
-    if (s.integrator != "explicit" && s.integrator != "cvode")
-      t.fail("integrator", "expected \"explicit\" or \"cvode\", got \"" + s.integrator + "\"");
+                                 : t.string("integrator", "\"explicit\", \"cvode\" or \"implicit\"",
+                                            "explicit");
+    if (s.integrator != "explicit" && s.integrator != "cvode" && s.integrator != "implicit")
+      t.fail("integrator",
+             "expected \"explicit\", \"cvode\" or \"implicit\", got \"" + s.integrator + "\"");
+    s.dt_s = t.number("dt_s", "the implicit heat step (s)", 0.0);
+    if (s.dt_s < 0.0) t.fail("dt_s", "expected a step >= 0 (s)");
+    s.newton_tol_K =
+        t.number("newton_tol_K", "the implicit heat step's Newton tolerance (K)", 1e-6);
+    if (!(s.newton_tol_K > 0.0 && s.newton_tol_K < 0.1))
+      t.fail("newton_tol_K", "expected 0 < tolerance < 0.1 (K)");
     s.scheme = t.string("scheme", "\"euler\" or \"ssprk3\"", "euler");
     if (s.scheme != "euler" && s.scheme != "ssprk3")
       t.fail("scheme", "expected \"euler\" or \"ssprk3\", got \"" + s.scheme + "\"");
@@ -546,6 +555,25 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
     }
   } else if (r.has("coupling"))
     r.fail("coupling", "only for \"mechanical\" with \"thermal\" and/or \"hydraulic\"");
+  {
+    const JsonReader t = r.object("time");
+    if (s.integrator == "cvode" && (hydraulic || mechanical))
+      t.fail("integrator",
+             "\"cvode\" integrates thermal-only scenes; with hydraulic or "
+             "mechanical physics use \"explicit\" or \"implicit\" (coupled)");
+    if (s.integrator == "implicit") {
+      if (hydraulic && !mechanical)
+        t.fail("integrator",
+               "\"implicit\" heat runs in thermal-only and coupled scenes; the "
+               "rigid thermal-hydraulic loop is explicit");
+      if (s.stabilise)
+        t.fail("integrator",
+               "\"implicit\" heat does not carry the advection stabiliser "
+               "(thermal.stabilisation); use \"explicit\"");
+      if (!coupled && !(s.dt_s > 0.0))
+        t.fail("dt_s", "missing: \"implicit\" needs the heat step dt_s > 0 (s)");
+    }
+  }
   if (!ov.vtu) s.vtu_interval_s = -1.0;
   return s;
 }

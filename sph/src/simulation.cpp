@@ -295,6 +295,8 @@ RunResult run(Model& m, const RunOptions& o) {
     run_rigid_thm(m, ev.times, on_event, progress, res);
   } else if (s.integrator == "cvode") {
     run_cvode(m, ev.times, on_event, progress, res);
+  } else if (s.integrator == "implicit") {
+    run_implicit_heat(m, ev.times, on_event, progress, res);
   } else {
     run_explicit(m, ev.times, on_event, progress, res);
   }
@@ -354,6 +356,22 @@ RunResult run(Model& m, const RunOptions& o) {
   j["integrator"] = s.integrator;
   if (s.integrator == "cvode")
     j["cvode"] = {{"rtol", s.rtol}, {"atol_K", s.atol_K}, {"rhs_evaluations", res.rhs_evals}};
+  if (s.integrator == "implicit") {
+    const ImplicitHeatCounters& c = m.heat_implicit;
+    j["implicit_heat"] = {
+        {"dt_s", s.dt_s},
+        {"newton_tol_K", s.newton_tol_K},
+        {"steps", c.steps},
+        {"newton_iterations_mean", c.steps > 0 ? double(c.newton_iterations) / c.steps : 0.0},
+        {"newton_iterations_max", c.newton_max},
+        {"line_search_cuts", c.line_search_cuts},
+        {"step_splits", c.splits},
+        {"linear_iterations_mean",
+         c.linear.solves > 0 ? double(c.linear.iterations) / c.linear.solves : 0.0},
+        {"incomplete_lu_solves", c.linear.ilu_solves},
+        {"direct_fallbacks", c.linear.direct_fallbacks},
+        {"relative_residual_max", c.linear.residual_max}};
+  }
   j["steps"] = res.steps;
   j["simulated_time_s"] = res.sim_time;
   j["wall_time_s"] = res.wall_s;
@@ -398,13 +416,13 @@ RunResult run(Model& m, const RunOptions& o) {
         {"reference_errors", hcmp.finish(m)}};
     if (s.hydraulic->integrator == "implicit")
       j["hydraulic"]["linear_solver"] = {
-          {"solves", m.hydro->linear_solves},
-          {"iterations_mean", m.hydro->linear_solves > 0 ? double(m.hydro->linear_iterations) /
-                                                               double(m.hydro->linear_solves)
+          {"solves", m.hydro->linear.solves},
+          {"iterations_mean", m.hydro->linear.solves > 0 ? double(m.hydro->linear.iterations) /
+                                                               double(m.hydro->linear.solves)
                                                          : 0.0},
-          {"incomplete_lu_solves", m.hydro->ilu_solves},
-          {"direct_fallbacks", m.hydro->direct_fallbacks},
-          {"relative_residual_max", m.hydro->linear_residual_max}};
+          {"incomplete_lu_solves", m.hydro->linear.ilu_solves},
+          {"direct_fallbacks", m.hydro->linear.direct_fallbacks},
+          {"relative_residual_max", m.hydro->linear.residual_max}};
   }
   if (m.mech) j["coupled"] = res.coupled;
   if (ccmp.active()) j["consolidation_reference"] = ccmp.finish();

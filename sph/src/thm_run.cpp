@@ -210,9 +210,10 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
     w.add("water.pl_init", W.pl_init);
     w.add("water.scalars", std::vector<double>{W.inflow_volume, W.stored_volume, W.mass0});
     w.add("water.sweeps", std::int64_t{W.sweeps_done});
-    w.add("water.linear", std::vector<double>{double(W.linear_solves), double(W.linear_iterations),
-                                              double(W.ilu_solves), double(W.direct_fallbacks),
-                                              W.linear_residual_max});
+    w.add("water.linear",
+          std::vector<double>{double(W.linear.solves), double(W.linear.iterations),
+                              double(W.linear.ilu_solves), double(W.linear.direct_fallbacks),
+                              W.linear.residual_max});
   }
   m.mech->save(w);
   w.write(path);
@@ -268,9 +269,9 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
     r.get("water.sweeps", v), W.sweeps_done = long(v);
     std::vector<double> lin;
     r.get("water.linear", lin, 5);
-    W.linear_solves = long(lin[0]), W.linear_iterations = long(lin[1]);
-    W.ilu_solves = long(lin[2]), W.direct_fallbacks = long(lin[3]);
-    W.linear_residual_max = lin[4];
+    W.linear.solves = long(lin[0]), W.linear.iterations = long(lin[1]);
+    W.linear.ilu_solves = long(lin[2]), W.linear.direct_fallbacks = long(lin[3]);
+    W.linear.residual_max = lin[4];
   }
   m.mech->load(r);
   // the heat/water geometry as it was last built, then the current positions and volumes
@@ -296,6 +297,8 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   HydraulicKernel* W = m.hydro.get();
   const std::size_t n = P.n_real, Nm = F.mode.size();
   const bool thermal = s.thermal;
+  const bool implicit_heat = s.integrator == "implicit";
+  const ImplicitHeatOptions heat_opt = implicit_heat_options(s);
   const std::string wint = W ? s.hydraulic->integrator : "";
   const bool undrained = wint == "implicit";
   std::vector<double> und;
@@ -358,7 +361,9 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
     double dt = std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
     auto c0 = Clock::now();
-    if (thermal) {
+    if (thermal && implicit_heat) {
+      dt = implicit_heat_cap(m, r, dt);  // no stability limit; the scene's cap, if any
+    } else if (thermal) {
       H.rate(r);
       ++res.rhs_evals;
       const StepLimits L = step_limits(m);
@@ -377,14 +382,18 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
       dt = times[k] - ls.t;
       land = true;
     }
-    // heat: explicit Euler in the apparent-capacity form
+    // heat: backward Euler in the enthalpy form, or explicit Euler in the apparent-capacity form
     for (std::size_t i = 0; i < n; ++i) T_old[i] = P.T[i];
     if (thermal) {
       Sr_old = H.Sr;
       if (W) frozen_old = W->frozen;
-      for (std::size_t i = 0; i < n; ++i)
-        if (!P.fixed_T[i]) P.T[i] += dt * r[i] / H.C_app[i];
-      H.properties();
+      if (implicit_heat) {
+        implicit_heat_advance(P, m.nbr, m.geom, H, dt, heat_opt, m.heat_implicit);
+      } else {
+        for (std::size_t i = 0; i < n; ++i)
+          if (!P.fixed_T[i]) P.T[i] += dt * r[i] / H.C_app[i];
+        H.properties();
+      }
       if (W) {
         W->update_state(P.T, H.Sr);
         W->set_phase_change(Sr_old, H.Sr, frozen_old, dt);

@@ -334,10 +334,10 @@ TEST(Hydraulic, ImplicitDiffusionHasNoStepLimitAndConvergesFirstOrder) {
     auto m = model(j, 0.04);
     run_quiet(*m);
     const double e = c.error(*m);
-    *solves = m->hydro->linear_solves;
-    EXPECT_LT(m->hydro->linear_residual_max, 1e-8);
+    *solves = m->hydro->linear.solves;
+    EXPECT_LT(m->hydro->linear.residual_max, 1e-8);
     std::printf("implicit dt_max %g: %ld solves, %ld direct, max |u - u_series| / p0 = %.3g\n",
-                dt_max, *solves, m->hydro->direct_fallbacks, e);
+                dt_max, *solves, m->hydro->linear.direct_fallbacks, e);
     return e;
   };
   long s400 = 0, s200 = 0, s100 = 0;

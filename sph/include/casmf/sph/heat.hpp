@@ -47,6 +47,8 @@ class HeatKernel {
     grad.assign(D * L.rows(), 0.0);
   }
   const HeatOptions<D>& options() const { return o_; }
+  const std::vector<HeatSource>& sources() const { return src_; }
+  const std::vector<HeatMaterial>& materials() const { return mats_; }
 
   // Copies real values onto mirrors, then evaluates lambda, C_eff, C_app on every particle.
   void properties() {

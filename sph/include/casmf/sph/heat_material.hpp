@@ -44,6 +44,8 @@ struct HeatMaterial {
   double band_K() const;
   // Enthalpy per unit volume relative to 0 degC (J/m^3): its T-derivative is C_app.
   double enthalpy(double T_K) const;
+  // enthalpy(T_b) - enthalpy(T_a), integrated over [T_a, T_b] only (cheap for small changes).
+  double enthalpy_change(double T_a, double T_b) const;
   // Inverse of enthalpy(), started from a guess (K).
   double temperature_from_enthalpy(double e, double T_guess) const;
 };

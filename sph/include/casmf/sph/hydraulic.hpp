@@ -17,6 +17,7 @@
 #include "casmf/sph/hydraulic_scene.hpp"
 #include "casmf/sph/kernel.hpp"
 #include "casmf/sph/operators.hpp"
+#include "casmf/sph/sparse_solve.hpp"
 
 namespace casmf::sph {
 
@@ -64,8 +65,7 @@ class HydraulicKernel {
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m
   double stored_volume = 0.0;      // sum of V C dpl, m^3 per m
   long sweeps_done = 0;
-  long linear_solves = 0, linear_iterations = 0, ilu_solves = 0, direct_fallbacks = 0;
-  double linear_residual_max = 0.0;  // largest relative residual of an accepted solve
+  LinearCounters linear;             // the implicit solves
   double wall_s = 0.0;               // time spent in the pore-water updates (set by the time loop)
   double mass0 = 0.0;                // water_mass at the start of the run
 

@@ -102,7 +102,10 @@ struct Scene {
   double end_s = 0.0;
   double cfl = 0.1;
   double max_dT_K = 0.0;  // cap on |dT| per explicit step; <= 0: a quarter of the band width
-  std::string integrator = "explicit";  // explicit | cvode
+                          // (implicit: a cap on the explicit-rate estimate only if > 0)
+  std::string integrator = "explicit";  // explicit | cvode | implicit (backward Euler)
+  double dt_s = 0.0;                    // the implicit heat step of rigid scenes (s)
+  double newton_tol_K = 1e-6;           // implicit heat: Newton correction at convergence
   std::string scheme = "euler";         // explicit scheme: euler | ssprk3
   double rk3_factor = 1.0;              // SSP-RK3 step as a multiple of the CFL step
   double rtol = 1e-6, atol_K = 1e-8;

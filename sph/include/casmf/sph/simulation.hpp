@@ -10,6 +10,7 @@
 #include "casmf/sph/boundary.hpp"
 #include "casmf/sph/heat.hpp"
 #include "casmf/sph/hydraulic.hpp"
+#include "casmf/sph/implicit_heat.hpp"
 #include "casmf/sph/neighbours.hpp"
 #include "casmf/sph/operators.hpp"
 #include "casmf/sph/reference.hpp"
@@ -37,6 +38,7 @@ struct Model {
   std::unique_ptr<Model> solid;
   std::unique_ptr<Mechanics> mech;
   std::size_t n_free_surface = 0;
+  ImplicitHeatCounters heat_implicit;  // with time.integrator "implicit"
   Particles<2>& P() { return built.P; }
   const Particles<2>& P() const { return built.P; }
 };

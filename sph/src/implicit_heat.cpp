@@ -1,0 +1,194 @@
+#include "casmf/sph/implicit_heat.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace casmf::sph {
+
+namespace {
+
+// The linear part of the residual, F_i = (e_i(T_i) - e_i^n)/dt + d0_i T_i + (Off T)_i - r0_i,
+// built once per step (the conductivities are lagged). Held rows (prescribed T) have F_i = 0.
+struct LinearPart {
+  SpMat off;  // off-diagonal pair terms, plus mirrors whose source is the row itself
+  Eigen::VectorXd d0, r0;
+  std::vector<std::uint8_t> held;
+  double dscale = 1.0;  // held rows' diagonal, the mean free diagonal (keeps the system scaled)
+};
+
+LinearPart assemble(const Particles<2>& P, const NeighbourList& L, const PairGeometry<2>& G,
+                    const HeatKernel<2>& H, double dt) {
+  const std::size_t n = P.n_real;
+  const auto nn = Eigen::Index(n);
+  LinearPart lp;
+  lp.d0.setZero(nn);
+  lp.r0.setZero(nn);
+  lp.held.assign(n, 0);
+  const bool corr = H.options().first_order_correction;
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(std::size_t(L.offset[n]) + n);
+  const double* T = P.T.data();
+  const double* k = P.lambda.data();
+  for (const HeatSource& b : H.sources()) {  // the faces with a flux or Robin input
+    if (P.fixed_T[b.i]) continue;
+    if (b.robin) {
+      lp.d0[b.i] += b.h_c * b.area_over_volume;
+      lp.r0[b.i] += b.h_c * b.T_env * b.area_over_volume;
+    } else {
+      lp.r0[b.i] += b.q * b.area_over_volume;
+    }
+  }
+  double diag_sum = 0.0;
+  long free_rows = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ii = Eigen::Index(i);
+    trip.emplace_back(ii, ii, 0.0);  // every row has its diagonal in the pattern
+    if (P.fixed_T[i]) {
+      lp.held[i] = 1;
+      continue;
+    }
+    const double ki = k[i];
+    const auto w = H.w(i);
+    const double cx = (corr ? 2.0 * ki * G.S[2 * i] : 0.0) + w[0];
+    const double cy = (corr ? 2.0 * ki * G.S[2 * i + 1] : 0.0) + w[1];
+    double d0 = 0.0, r0 = 0.0;
+    for (std::int64_t q = L.offset[i]; q < L.offset[i + 1]; ++q) {
+      const std::int32_t j = L.index[q];
+      const double kj = k[j];
+      const double a =
+          4.0 * ki * kj / (ki + kj) * G.lw[q] - (G.gw[2 * q] * cx + G.gw[2 * q + 1] * cy);
+      // T_j = sig T_src + kap, with T_src an unknown unless it is held
+      std::size_t src = std::size_t(j);
+      double sig = 1.0, kap = 0.0;
+      if (std::size_t(j) >= n) {
+        if (P.kind[j] == Kind::mirror) {
+          src = std::size_t(P.source[j]);
+          sig = P.mirror_sign[j];
+          kap = P.mirror_offset[j];
+        } else {
+          sig = 0.0;
+          kap = T[j];
+        }
+      }
+      if (sig != 0.0 && P.fixed_T[src]) {
+        kap += sig * T[src];
+        sig = 0.0;
+      }
+      d0 += a;
+      r0 += a * kap;
+      if (sig != 0.0) trip.emplace_back(ii, Eigen::Index(src), -a * sig);
+    }
+    lp.d0[ii] += d0;
+    lp.r0[ii] += r0;
+    diag_sum += lp.d0[ii] + H.C_app[i] / dt;
+    ++free_rows;
+  }
+  lp.dscale = free_rows > 0 ? diag_sum / double(free_rows) : 1.0;
+  lp.off.resize(nn, nn);
+  lp.off.setFromTriplets(trip.begin(), trip.end());
+  lp.off.makeCompressed();
+  return lp;
+}
+
+}  // namespace
+
+bool implicit_heat_step(Particles<2>& P, const NeighbourList& L, const PairGeometry<2>& G,
+                        HeatKernel<2>& H, double dt, const ImplicitHeatOptions& o,
+                        ImplicitHeatCounters& c) {
+  const std::size_t n = P.n_real;
+  const auto nn = Eigen::Index(n);
+  const auto& mats = H.materials();
+  const LinearPart lp = assemble(P, L, G, H, dt);
+  const std::vector<double> Tn(P.T.begin(), P.T.begin() + std::int64_t(n));
+  Eigen::VectorXd Tk(nn), Ft(nn), Cd(nn);
+  for (std::size_t i = 0; i < n; ++i) Tk[Eigen::Index(i)] = Tn[i];
+
+  // residual at T (W/m^3); also the apparent capacities there when C is given
+  auto residual = [&](const Eigen::VectorXd& Tv, Eigen::VectorXd& F, Eigen::VectorXd* C) {
+    F = lp.off * Tv;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ii = Eigen::Index(i);
+      if (lp.held[i]) {
+        F[ii] = 0.0;
+        if (C) (*C)[ii] = 0.0;
+        continue;
+      }
+      const HeatMaterial& M = mats[P.material[i]];
+      F[ii] += M.enthalpy_change(Tn[i], Tv[ii]) / dt + lp.d0[ii] * Tv[ii] - lp.r0[ii];
+      if (C) (*C)[ii] = M.eval(Tv[ii]).C_app;
+    }
+  };
+
+  Eigen::VectorXd F(nn);
+  residual(Tk, F, &Cd);
+  double fnorm = F.norm();
+  bool converged = false;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    SpMat J = lp.off;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto ii = Eigen::Index(i);
+      J.coeffRef(ii, ii) += lp.held[i] ? lp.dscale : Cd[ii] / dt + lp.d0[ii];
+    }
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nn);
+    Eigen::VectorXd d;
+    try {
+      d = solve_sparse(J, -F, zero, o.linear_tolerance, c.linear, "the implicit heat system", "");
+    } catch (const std::runtime_error&) {
+      break;  // the caller splits the step
+    }
+    ++c.newton_iterations;
+    const double dmax = d.cwiseAbs().maxCoeff();
+    // backtracking on |F|: the capacity jumps across the freezing band
+    double alpha = 1.0;
+    Eigen::VectorXd Tt = Tk + d;
+    residual(Tt, Ft, nullptr);
+    for (int cut = 0;
+         cut < 12 && Ft.norm() > (1.0 - 1e-4 * alpha) * fnorm && dmax >= o.newton_tol_K; ++cut) {
+      alpha *= 0.5;
+      Tt = Tk + alpha * d;
+      residual(Tt, Ft, nullptr);
+      ++c.line_search_cuts;
+    }
+    Tk = Tt;
+    if (!Tk.allFinite()) break;
+    if (dmax < o.newton_tol_K) {
+      converged = true;
+      c.newton_max = std::max(c.newton_max, long(it + 1));
+      break;
+    }
+    residual(Tk, F, &Cd);
+    fnorm = F.norm();
+  }
+  if (!converged) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!P.fixed_T[i]) P.T[i] = Tk[Eigen::Index(i)];
+  ++c.steps;
+  return true;
+}
+
+void implicit_heat_advance(Particles<2>& P, const NeighbourList& L, const PairGeometry<2>& G,
+                           HeatKernel<2>& H, double dt, const ImplicitHeatOptions& o,
+                           ImplicitHeatCounters& c) {
+  // the pieces left to do, last first; a failed piece is replaced by its two halves
+  std::vector<double> todo{dt};
+  while (!todo.empty()) {
+    const double d = todo.back();
+    todo.pop_back();
+    if (implicit_heat_step(P, L, G, H, d, o, c)) {
+      H.properties();
+      continue;
+    }
+    if (d < dt / 256.0 * (1.0 + 1e-12))
+      throw std::runtime_error("the implicit heat step did not converge with " +
+                               std::to_string(o.max_iterations) +
+                               " Newton iterations at dt = " + std::to_string(d) +
+                               " s (1/256 of the step " + std::to_string(dt) + " s)");
+    ++c.splits;
+    todo.push_back(0.5 * d);
+    todo.push_back(0.5 * d);
+  }
+}
+
+}  // namespace casmf::sph
