@@ -69,7 +69,9 @@ def scene(soil, variant, slope="steep"):
     rho = (1.0 - n) * 2650.0 + n * 1000.0  # saturated bulk density (kg/m^3)
     if variant == "full":
         dx, end, outs, probe_dt = 0.3, 200 * 3600.0, [4 * 3600.0 * k for k in range(1, 51)], 600.0
-        dt_h_max, nm, smax = 1.0, 5, 2000.0
+        # backward-Euler heat lifts the explicit heat limit (3.9 s at dx 0.3): the macro step
+        # is then S N_m dt_m = 14 s at S = 1e4 (docs/slope-scenes.md, "Full runs")
+        dt_h_max, nm, smax = 30.0, 10, 1e4
     elif variant == "quick":
         dx, end, outs, probe_dt = 0.6, 1800.0, [600.0, 1200.0, 1800.0], 60.0
         dt_h_max, nm, smax = 2.0, 5, 2000.0
@@ -144,8 +146,9 @@ def scene(soil, variant, slope="steep"):
                      "time_scaling_min": 10.0,
                      "adaptive_scaling": {"v_rms_m_s": 1.0, "grow": 1.5, "quiet_steps": 20},
                      "failure": {"probe": "Middle", "rate_m_s": 1e-4, "arrest_rate_m_s": 1e-5},
-                     "checkpoint_interval_s": 36000.0 if variant == "full" else 600.0},
-        "time": {"end_s": end, "output_times_s": outs, "probe_interval_s": probe_dt},
+                     "checkpoint_interval_s": 14400.0 if variant == "full" else 600.0},
+        "time": dict({"end_s": end, "output_times_s": outs, "probe_interval_s": probe_dt},
+                     **({"integrator": "implicit"} if variant == "full" else {})),
         "outputs": {"probes": probes(dx, yc)},
     }
 
