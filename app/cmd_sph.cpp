@@ -68,6 +68,12 @@ int check_scene(sph::Model& m) {
     std::printf("binding: %s, dt = %.4g s (C_CFL = %g)\n", L.binding.c_str(), L.dt, m.scene.cfl);
     std::printf("projected: %.0f steps, %.3g s wall time (%.3g s per step measured)\n", steps,
                 steps * per_step, per_step);
+  } else if (m.scene.integrator == "implicit") {
+    std::printf(
+        "integrator: backward Euler (enthalpy form, Newton tolerance %g K), dt = %.4g s, %.3g "
+        "times the explicit limit %.4g s; %.0f steps\n",
+        m.scene.newton_tol_K, m.scene.dt_s, m.scene.dt_s / L.dt, L.dt,
+        std::ceil(m.scene.end_s / m.scene.dt_s));
   } else {
     std::printf(
         "integrator: CVODE BDF + GMRES, rtol %g, atol %g K; explicit limit would be %.4g s\n",
@@ -190,7 +196,7 @@ int run_sph(const std::vector<std::string>& argv) {
 
 const CommandRegistrar sph_reg({"sph",
                                 "sph SCENE.json [--out DIR] [--check] [--dx M] [--end S] "
-                                "[--integrator explicit|cvode] [--rtol R] [--threads N] "
+                                "[--integrator explicit|cvode|implicit] [--rtol R] [--threads N] "
                                 "[--restart CKPT]",
                                 "run an SPH scene (thermal or mechanical physics)", run_sph});
 

@@ -10,7 +10,7 @@ std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
   const JsonReader r = scene.object("coupling");
   r.only({"dt_h_max_s", "mechanical_steps", "dt_m_s", "time_scaling_max", "time_scaling_min",
           "geometry_refresh_over_dx", "adaptive_scaling", "failure", "checkpoint_interval_s",
-          "runaway_velocity_m_s", "reference"});
+          "runaway_velocity_m_s", "reference", "quasi_static"});
   c->dt_h_max = r.number("dt_h_max_s", "the largest macro (heat and water) step (s)", INFINITY);
   if (!(c->dt_h_max > 0.0)) r.fail("dt_h_max_s", "expected a step > 0 (s)");
   c->mech_steps = r.integer("mechanical_steps", "the mechanical steps per macro step N_m", 1);
@@ -37,6 +37,25 @@ std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
     if (!(c->adaptive.grow > 1.0)) a.fail("grow", "expected > 1 (-)");
     c->adaptive.quiet_steps = a.integer("quiet_steps", "macro steps of a quiet spell", 20);
     if (c->adaptive.quiet_steps < 1) a.fail("quiet_steps", "expected >= 1");
+  }
+  if (r.has("quasi_static")) {
+    const JsonReader q = r.object("quasi_static");
+    q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps"});
+    QuasiStatic qs;
+    qs.eta = q.number("eta", "the relaxation's viscous damping factor eta_d (-)", qs.eta);
+    if (!(qs.eta >= 0.0 && qs.eta <= 1.0)) q.fail("eta", "expected 0 <= eta_d <= 1 (-)");
+    qs.alpha = q.number("alpha", "the relaxation's local damping (-)", qs.alpha);
+    if (!(qs.alpha >= 0.0 && qs.alpha < 1.0)) q.fail("alpha", "expected 0 <= alpha < 1 (-)");
+    if (qs.eta == 0.0 && qs.alpha == 0.0) q.fail("alpha", "expected some damping (alpha or eta)");
+    qs.v_tol = q.number("v_tol_m_s", "the speed below which the solid has settled (m/s)", qs.v_tol);
+    if (!(qs.v_tol > 0.0)) q.fail("v_tol_m_s", "expected > 0 (m/s)");
+    qs.min_steps = q.integer("min_steps", "the fewest relaxation steps per macro step", 10);
+    qs.max_steps = q.integer("max_steps", "the most relaxation steps per macro step", 5000);
+    if (!(qs.min_steps >= 1 && qs.max_steps >= qs.min_steps))
+      q.fail("max_steps", "expected 1 <= min_steps <= max_steps");
+    if (r.has("adaptive_scaling"))
+      q.fail("eta", "quasi_static and adaptive_scaling exclude each other (no time scaling)");
+    c->quasi_static = qs;
   }
   if (r.has("failure")) {
     const JsonReader f = r.object("failure");

@@ -284,6 +284,14 @@ double Mechanics::q(std::size_t i) const {
   return deviatoric_q(F_.state[i].sig);
 }
 
+double Mechanics::max_speed() const {
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < m_.P().n_real; ++i)
+    if (F_.mode[i] == MechMode::free)
+      v2 = std::max(v2, F_.v[0][i] * F_.v[0][i] + F_.v[1][i] * F_.v[1][i]);
+  return std::sqrt(v2);
+}
+
 double Mechanics::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < F_.mode.size(); ++i)
@@ -519,6 +527,10 @@ void Mechanics::momentum() {
     const double cdi = damp_all_ || damped_[i] ? cd : 0.0;
     F_.a[0][i] = ax - cdi * F_.v[0][i] + spec_.gravity[0];
     F_.a[1][i] = ay - cdi * F_.v[1][i] + spec_.gravity[1];
+    if (local_damping_ > 0.0)  // Cundall's local damping: against the motion, by the force
+      for (int c = 0; c < 2; ++c)
+        F_.a[c][i] -= local_damping_ * std::abs(F_.a[c][i]) *
+                      (F_.v[c][i] > 0.0 ? 1.0 : (F_.v[c][i] < 0.0 ? -1.0 : 0.0));
   }
   T_.momentum += omp_get_wtime() - t0;
 }

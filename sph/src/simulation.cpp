@@ -275,18 +275,28 @@ RunResult run(Model& m, const RunOptions& o) {
     }
     if (f & 5) out.vtu(t);
   };
+  // rates and ETA from the first report on, so that a restarted run counts its own work only
+  double t_first = -1.0;
+  long steps_first = 0;
+  auto tp0 = t0;
   auto progress = [&](double t, long steps) {
     if (!o.progress) return;
     const auto now = Clock::now();
-    const double el = std::chrono::duration<double>(now - t0).count();
+    if (t_first < 0.0) {
+      t_first = t;
+      steps_first = steps;
+      tp0 = now;
+      return;
+    }
+    const double el = std::chrono::duration<double>(now - tp0).count();
     if (el < 3.0 || std::chrono::duration<double>(now - last_progress).count() < 2.0) return;
     last_progress = now;
-    const double eta = t > 0 ? el * (s.end_s - t) / t : 0.0;
+    const double eta = t > t_first ? el * (s.end_s - t) / (t - t_first) : 0.0;
     const bool hours = s.end_s > 7200.0;  // long runs report simulated hours
     std::fprintf(stderr,
                  "\rsph %s: t = %.4g / %.4g %s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
                  s.name.c_str(), hours ? t / 3600.0 : t, hours ? s.end_s / 3600.0 : s.end_s,
-                 hours ? "h" : "s", steps, double(steps) * m.P().n_real / el, eta);
+                 hours ? "h" : "s", steps, double(steps - steps_first) * m.P().n_real / el, eta);
   };
 
   if (m.mech) {

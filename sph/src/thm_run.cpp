@@ -128,6 +128,10 @@ struct LoopState {
   // failure monitor
   double u_prev[2] = {0.0, 0.0};
   double failure_t = NAN, arrest_t = NAN, rate_max = 0.0;
+  // quasi-static mechanics: macro steps that did not settle, the first one's end, the most
+  // relaxation steps of a macro step
+  long qs_unsettled = 0, qs_steps_max = 0;
+  double qs_first_unsettled_t = NAN;
 };
 
 std::string state_dump(const Model& m, std::size_t i) {
@@ -199,6 +203,8 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
   w.add("loop.V_geom", ls.V_geom);
   w.add("loop.u_prev", std::vector<double>{ls.u_prev[0], ls.u_prev[1]});
   w.add("loop.failure", std::vector<double>{ls.failure_t, ls.arrest_t, ls.rate_max});
+  w.add("loop.quasi_static", std::vector<double>{double(ls.qs_unsettled), double(ls.qs_steps_max),
+                                                 ls.qs_first_unsettled_t});
   w.add("heat.x", P.x[0]);
   w.add("heat.y", P.x[1]);
   w.add("heat.V", P.V);
@@ -253,6 +259,10 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
   r.get("loop.failure", f, 3);
   ls.u_prev[0] = u[0], ls.u_prev[1] = u[1];
   ls.failure_t = f[0], ls.arrest_t = f[1], ls.rate_max = f[2];
+  if (r.has("loop.quasi_static")) {  // absent in checkpoints written before the option
+    r.get("loop.quasi_static", f, 3);
+    ls.qs_unsettled = long(f[0]), ls.qs_steps_max = long(f[1]), ls.qs_first_unsettled_t = f[2];
+  }
   std::array<std::vector<double>, 2> x;
   r.get("heat.x", x[0], P.size());
   r.get("heat.y", x[1], P.size());
@@ -298,6 +308,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   const std::size_t n = P.n_real, Nm = F.mode.size();
   const bool thermal = s.thermal;
   const bool implicit_heat = s.integrator == "implicit";
+  const std::optional<QuasiStatic>& qs = cs.quasi_static;
   const ImplicitHeatOptions heat_opt = implicit_heat_options(s);
   const std::string wint = W ? s.hydraulic->integrator : "";
   const bool undrained = wint == "implicit";
@@ -359,7 +370,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   res.steps = ls.steps;
   while (k < times.size()) {
     const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
-    double dt = std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
+    double dt = qs ? cs.dt_h_max : std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
     auto c0 = Clock::now();
     if (thermal && implicit_heat) {
       dt = implicit_heat_cap(m, r, dt);  // no stability limit; the scene's cap, if any
@@ -405,17 +416,46 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
       for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];  // ponding may have changed pl
       mech.copy_partner_stress();
     }
-    // mechanics: N_m steps of dt_m (time scaling S > 1), or real time at the CFL step
     c0 = Clock::now();
-    int nsub = cs.mech_steps;
+    if (qs) {
+      // quasi-static: relax to equilibrium at the macro step's end temperatures
+      mech.begin_relaxation(qs->eta, qs->alpha);
+      long j = 0;
+      bool settled = false;
+      for (; j < qs->max_steps; ++j) {
+        if (thermal) {
+          for (std::size_t i = 0; i < n; ++i) {
+            F.T_n[i] = j == 0 ? T_old[i] : P.T[i];
+            F.T_np1[i] = P.T[i];
+          }
+        }
+        mech.step(dtm_cfl);
+        if (j + 1 >= qs->min_steps && (j + 1) % 10 == 0 && mech.max_speed() < qs->v_tol) {
+          settled = true;
+          ++j;
+          break;
+        }
+      }
+      mech.end_relaxation();
+      ls.mech_steps += j;
+      ls.qs_steps_max = std::max(ls.qs_steps_max, j);
+      if (!settled) {
+        ++ls.qs_unsettled;
+        if (std::isnan(ls.qs_first_unsettled_t)) ls.qs_first_unsettled_t = ls.t + dt;
+      }
+    }
+    // mechanics: N_m steps of dt_m (time scaling S > 1), or real time at the CFL step
+    int nsub = qs ? 0 : cs.mech_steps;
     double dtm = dtm_cfl;
-    if (dt <= nsub * dtm_cfl) {
+    if (!qs && dt <= nsub * dtm_cfl) {
       nsub = std::max(1, int(std::ceil(dt / dtm_cfl - 1e-9)));
       dtm = dt / nsub;
     }
-    const double S = dt / (nsub * dtm);
-    S_min = std::min(S_min, S);
-    S_max = std::max(S_max, S);
+    if (!qs) {
+      const double S = dt / (nsub * dtm);
+      S_min = std::min(S_min, S);
+      S_max = std::max(S_max, S);
+    }
     for (int j = 0; j < nsub; ++j) {
       if (thermal) {
         const double f0 = double(j) / nsub, f1 = double(j + 1) / nsub;
@@ -466,7 +506,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
     ls.t = land ? times[k] : ls.t + dt;
     check_state(m, ls.t, cs.runaway_velocity);
     // the time scaling follows the kinetic energy of the mechanics
-    if (cs.adaptive.v_rms > 0.0) {
+    if (!qs && cs.adaptive.v_rms > 0.0) {
       double e2 = 0.0, mass = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         e2 += F.m[i] * (F.v[0][i] * F.v[0][i] + F.v[1][i] * F.v[1][i]);
@@ -530,6 +570,16 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
                      {"constitutive", mt.constitutive},
                      {"momentum", mt.momentum},
                      {"update", mt.update}}}}}};
+  if (qs)
+    res.coupled["quasi_static"] = {
+        {"eta", qs->eta},
+        {"alpha", qs->alpha},
+        {"v_tol_m_s", qs->v_tol},
+        {"max_steps", qs->max_steps},
+        {"relaxation_steps_mean", ls.steps > 0 ? double(ls.mech_steps) / double(ls.steps) : 0.0},
+        {"relaxation_steps_max", ls.qs_steps_max},
+        {"unsettled_macro_steps", ls.qs_unsettled},
+        {"first_unsettled_s", num(ls.qs_first_unsettled_t)}};
   if (cs.failure)
     res.coupled["failure"] = {{"probe", cs.failure->probe},
                               {"rate_m_s", cs.failure->rate},

@@ -217,3 +217,31 @@ TEST(Slope, ImplicitWaterInTheUndrainedSplitMatchesExplicitWithPhaseChange) {
   EXPECT_LT(d_pl / range, 1e-4);  // measured 2.7e-6
   EXPECT_LT(d_u / u_max, 0.05);   // measured 0.016 (the solid steps differ: Kw)
 }
+
+TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfaceThaws) {
+  // coupling.quasi_static: each macro step relaxes the solid (Cundall local damping) until its
+  // fastest particle is below v_tol. Kept frozen (surface at -5 degC) the slope is at equilibrium
+  // after the gravity stage and every macro step settles in min_steps; with the surface at 5 degC
+  // the thawed surface rows have no equilibrium from the first macro step on (docs/slope-scenes.md)
+  auto run_with = [](double surface_C) {
+    json j = tiny();
+    j["coupling"].erase("adaptive_scaling");
+    j["coupling"].erase("checkpoint_interval_s");
+    j["coupling"]["quasi_static"] = {{"alpha", 0.8}, {"v_tol_m_s", 1e-3}, {"max_steps", 1500}};
+    j["thermal"]["free_surface"]["T_C"] = surface_C;
+    j["time"]["end_s"] = 4.0;
+    j["time"]["output_times_s"] = json::array({4.0});
+    auto m = build(j);
+    RunOptions ro;
+    ro.progress = false;
+    return run(*m, ro);
+  };
+  const RunResult cold = run_with(-5.0), thaw = run_with(5.0);
+  const json& qc = cold.coupled.at("quasi_static");
+  const json& qt = thaw.coupled.at("quasi_static");
+  std::printf("quasi-static: frozen %s\n  thawing %s\n", qc.dump().c_str(), qt.dump().c_str());
+  EXPECT_EQ(qc.at("unsettled_macro_steps").get<long>(), 0);
+  EXPECT_LE(qc.at("relaxation_steps_max").get<long>(), 20);
+  EXPECT_GT(qt.at("unsettled_macro_steps").get<long>(), 0);
+  EXPECT_LE(qt.at("first_unsettled_s").get<double>(), 2.0 + 1e-9);  // the first macro step
+}

@@ -40,11 +40,23 @@ struct FailureMonitor {
   double arrest_rate = 0.0;  // m/s: arrest when the rate falls below it after failure
 };
 
+// Quasi-static mechanics by dynamic relaxation: inside each macro step the solid takes damped
+// steps of dt_m (every particle damped: local alpha, viscous eta) until its fastest particle is
+// slower than v_tol, at least min_steps and at most max_steps. No time scaling enters: the answer
+// is the equilibrium path, and a macro step that does not settle marks a loss of equilibrium.
+struct QuasiStatic {
+  double eta = 0.0;     // viscous damping factor eta_d (-), as in the gravity stage
+  double alpha = 0.8;   // Cundall's local damping (-)
+  double v_tol = 1e-3;  // m/s on the relaxation clock
+  long min_steps = 10, max_steps = 5000;
+};
+
 struct CouplingSpec {
-  double dt_h_max = INFINITY;  // s, cap on the macro step
-  int mech_steps = 1;          // N_m, mechanical steps per macro step
-  double dt_m = 0.0;           // s; 0: the solid CFL step
-  double scale_max = 1.0;      // largest time scaling S (1: the mechanics runs in real time)
+  std::optional<QuasiStatic> quasi_static;  // absent: the time-scaled dynamic solid
+  double dt_h_max = INFINITY;               // s, cap on the macro step
+  int mech_steps = 1;                       // N_m, mechanical steps per macro step
+  double dt_m = 0.0;                        // s; 0: the solid CFL step
+  double scale_max = 1.0;  // largest time scaling S (1: the mechanics runs in real time)
   double geometry_refresh_over_dx = 0.1;  // heat/water neighbours rebuilt after this motion
   double scale_min = 1.0;                 // floor of the automatic reduction
   AdaptiveScaling adaptive;

@@ -160,6 +160,22 @@ class Mechanics {
   // lets it flow. Null: pl is held through the steps (explicit water, TPI).
   void set_undrained(const std::vector<double>* moduli) { undrained_ = moduli; }
   void step(double dt);  // one leap-frog step
+  // Dynamic relaxation (coupling.quasi_static): damping eta on every particle until
+  // end_relaxation() restores the scene's damping.
+  // alpha: Cundall's local damping (a force alpha |f| against each velocity component), which
+  // damps soft and stiff parts alike, unlike the viscous eta scaled by the stiffest wave speed.
+  void begin_relaxation(double eta, double alpha) {
+    eta_ = eta;
+    damp_all_ = true;
+    local_damping_ = alpha;
+  }
+  void end_relaxation() {
+    eta_ = spec_.eta_damping;
+    damp_all_ = spec_.damped_materials.empty();
+    local_damping_ = 0.0;
+  }
+  // the fastest free real particle (m/s)
+  double max_speed() const;
   const MechFields& fields() const { return F_; }
   MechFields& fields() { return F_; }
   const MechTimers& timers() const { return T_; }
@@ -200,6 +216,7 @@ class Mechanics {
   bool first_ = true;
   const std::vector<double>* undrained_ = nullptr;
   double eta_ = 0.0;                  // damping in force
+  double local_damping_ = 0.0;        // Cundall's alpha, in dynamic relaxation only
   bool damp_all_ = true;              // the damping acts on every particle (gravity stage)
   bool elastic_stage_ = false;        // casm-f on its elastic law (gravity stage)
   std::vector<std::uint8_t> damped_;  // per particle: the scene's damping acts on it
