@@ -53,8 +53,12 @@ std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
     qs.max_steps = q.integer("max_steps", "the most relaxation steps per macro step", 5000);
     if (!(qs.min_steps >= 1 && qs.max_steps >= qs.min_steps))
       q.fail("max_steps", "expected 1 <= min_steps <= max_steps");
-    if (r.has("adaptive_scaling"))
-      q.fail("eta", "quasi_static and adaptive_scaling exclude each other (no time scaling)");
+    for (const char* k :
+         {"adaptive_scaling", "time_scaling_max", "time_scaling_min", "mechanical_steps"})
+      if (r.has(k))
+        r.fail(k, "not with quasi_static (no time scaling: the relaxation sets the steps)");
+    if (!r.has("dt_h_max_s"))
+      r.fail("dt_h_max_s", "missing: quasi_static steps by the macro step dt_h_max_s (s)");
     c->quasi_static = qs;
   }
   if (r.has("failure")) {

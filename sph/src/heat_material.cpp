@@ -57,15 +57,21 @@ double HeatMaterial::enthalpy_change(double T_a, double T_b) const {
   if (!mixture) return rho_c * (T_b - T_a);
   // sensible part by composite quadrature (sub-intervals much narrower than the band), the
   // latent part in closed form: d/dSr [Lf n rl ri/(rl - ri) ln(rl Sr + ri Si)] = Lf eps.
-  const double band = std::min(band_K(), 1.0);
-  const int n = std::max(1, int(std::ceil(std::abs(T_b - T_a) / (band / 16.0))));
-  const double dT = (T_b - T_a) / n;
+  // The cells lie on a fixed grid from 0 degC, so that the change is continuous in both ends (a
+  // Newton iteration on it would otherwise meet jumps where the cell count changes).
+  const double hg = std::min(band_K(), 1.0) / 16.0;
   auto c = [&](double T) {
     const double Sr = has_curve ? curve.from_temperature(T).Sr : 1.0;
     return props.heat_capacity(porosity, Sr);
   };
-  double e = 0.0;
-  for (int k = 0; k < n; ++k) e += gauss3(c, T_a + k * dT, T_a + (k + 1) * dT);
+  const double lo = std::min(T_a, T_b), hi = std::max(T_a, T_b);
+  double e = 0.0, x = lo;
+  for (double k = std::floor((lo - kZeroCelsius) / hg) + 1.0; x < hi; k += 1.0) {
+    const double next = std::min(hi, kZeroCelsius + k * hg);
+    if (next > x) e += gauss3(c, x, next);
+    x = next;
+  }
+  if (T_b < T_a) e = -e;
   if (has_curve) {
     const double rl = props.rho_l, ri = props.rho_i, n_ = porosity;
     auto latent = [&](double Sr) {

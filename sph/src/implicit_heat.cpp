@@ -135,7 +135,8 @@ bool implicit_heat_step(Particles<2>& P, const NeighbourList& L, const PairGeome
     Eigen::VectorXd d;
     try {
       d = solve_sparse(J, -F, zero, o.linear_tolerance, c.linear, "the implicit heat system", "");
-    } catch (const std::runtime_error&) {
+    } catch (const std::runtime_error& e) {
+      c.last_failure = e.what();
       break;  // the caller splits the step
     }
     ++c.newton_iterations;
@@ -161,7 +162,11 @@ bool implicit_heat_step(Particles<2>& P, const NeighbourList& L, const PairGeome
     residual(Tk, F, &Cd);
     fnorm = F.norm();
   }
-  if (!converged) return false;
+  if (!converged) {
+    if (c.last_failure.empty())
+      c.last_failure = "no convergence in " + std::to_string(o.max_iterations) + " iterations";
+    return false;
+  }
   for (std::size_t i = 0; i < n; ++i)
     if (!P.fixed_T[i]) P.T[i] = Tk[Eigen::Index(i)];
   ++c.steps;
@@ -181,10 +186,9 @@ void implicit_heat_advance(Particles<2>& P, const NeighbourList& L, const PairGe
       continue;
     }
     if (d < dt / 256.0 * (1.0 + 1e-12))
-      throw std::runtime_error("the implicit heat step did not converge with " +
-                               std::to_string(o.max_iterations) +
-                               " Newton iterations at dt = " + std::to_string(d) +
-                               " s (1/256 of the step " + std::to_string(dt) + " s)");
+      throw std::runtime_error(
+          "the implicit heat step did not converge at dt = " + std::to_string(d) +
+          " s (1/256 of the step " + std::to_string(dt) + " s): " + c.last_failure);
     ++c.splits;
     todo.push_back(0.5 * d);
     todo.push_back(0.5 * d);

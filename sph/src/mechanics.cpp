@@ -525,12 +525,13 @@ void Mechanics::momentum() {
       ay += mj * (txy * rx + tyy * ry) * f;
     }
     const double cdi = damp_all_ || damped_[i] ? cd : 0.0;
-    F_.a[0][i] = ax - cdi * F_.v[0][i] + spec_.gravity[0];
-    F_.a[1][i] = ay - cdi * F_.v[1][i] + spec_.gravity[1];
-    if (local_damping_ > 0.0)  // Cundall's local damping: against the motion, by the force
-      for (int c = 0; c < 2; ++c)
-        F_.a[c][i] -= local_damping_ * std::abs(F_.a[c][i]) *
+    const double f[2] = {ax + spec_.gravity[0], ay + spec_.gravity[1]};  // undamped, per mass
+    for (int c = 0; c < 2; ++c) {
+      F_.a[c][i] = f[c] - cdi * F_.v[c][i];
+      if (local_damping_ > 0.0)  // Cundall's local damping: against the motion, by the force
+        F_.a[c][i] -= local_damping_ * std::abs(f[c]) *
                       (F_.v[c][i] > 0.0 ? 1.0 : (F_.v[c][i] < 0.0 ? -1.0 : 0.0));
+    }
   }
   T_.momentum += omp_get_wtime() - t0;
 }

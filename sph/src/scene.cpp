@@ -546,6 +546,11 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   const bool coupled = mechanical && (s.thermal || hydraulic);
   if (coupled) {
     s.coupling = read_coupling(r);
+    if (s.coupling->quasi_static && !s.mechanical->driven.empty())
+      r.object("coupling")
+          .fail("quasi_static",
+                "driven particles impose a velocity, so the displacement of a "
+                "relaxation would depend on its step count; not with driven");
     if (s.coupling->failure) {
       bool known = false;
       for (const ProbeSpec& p : s.probes) known = known || p.name == s.coupling->failure->probe;
@@ -562,6 +567,8 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
              "\"cvode\" integrates thermal-only scenes; with hydraulic or "
              "mechanical physics use \"explicit\" or \"implicit\" (coupled)");
     if (s.integrator == "implicit") {
+      if (!s.thermal)
+        t.fail("integrator", "\"implicit\" is a heat integrator: it needs \"thermal\" in physics");
       if (hydraulic && !mechanical)
         t.fail("integrator",
                "\"implicit\" heat runs in thermal-only and coupled scenes; the "

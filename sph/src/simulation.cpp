@@ -369,7 +369,7 @@ RunResult run(Model& m, const RunOptions& o) {
   if (s.integrator == "implicit") {
     const ImplicitHeatCounters& c = m.heat_implicit;
     j["implicit_heat"] = {
-        {"dt_s", s.dt_s},
+        {"dt_s", m.mech ? nlohmann::json("the macro step") : nlohmann::json(s.dt_s)},
         {"newton_tol_K", s.newton_tol_K},
         {"steps", c.steps},
         {"newton_iterations_mean", c.steps > 0 ? double(c.newton_iterations) / c.steps : 0.0},

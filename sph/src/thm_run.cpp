@@ -209,6 +209,13 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
   w.add("heat.y", P.x[1]);
   w.add("heat.V", P.V);
   w.add("heat.T", P.T);
+  const ImplicitHeatCounters& hc = m.heat_implicit;
+  w.add(
+      "heat.implicit",
+      std::vector<double>{double(hc.steps), double(hc.newton_iterations), double(hc.newton_max),
+                          double(hc.line_search_cuts), double(hc.splits), double(hc.linear.solves),
+                          double(hc.linear.iterations), double(hc.linear.ilu_solves),
+                          double(hc.linear.direct_fallbacks), hc.linear.residual_max});
   if (m.hydro) {
     const HydraulicKernel& W = *m.hydro;
     w.add("water.pl", W.pl);
@@ -268,6 +275,16 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
   r.get("heat.y", x[1], P.size());
   r.get("heat.V", P.V, P.size());
   r.get("heat.T", P.T, P.size());
+  if (r.has("heat.implicit")) {  // absent in checkpoints written before implicit heat
+    std::vector<double> h;
+    r.get("heat.implicit", h, 10);
+    ImplicitHeatCounters& hc = m.heat_implicit;
+    hc.steps = long(h[0]), hc.newton_iterations = long(h[1]), hc.newton_max = long(h[2]);
+    hc.line_search_cuts = long(h[3]), hc.splits = long(h[4]);
+    hc.linear.solves = long(h[5]), hc.linear.iterations = long(h[6]);
+    hc.linear.ilu_solves = long(h[7]), hc.linear.direct_fallbacks = long(h[8]);
+    hc.linear.residual_max = h[9];
+  }
   if (m.hydro) {
     HydraulicKernel& W = *m.hydro;
     r.get("water.pl", W.pl, P.size());
@@ -430,7 +447,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
           }
         }
         mech.step(dtm_cfl);
-        if (j + 1 >= qs->min_steps && (j + 1) % 10 == 0 && mech.max_speed() < qs->v_tol) {
+        if (j + 1 >= qs->min_steps && mech.max_speed() < qs->v_tol) {
           settled = true;
           ++j;
           break;

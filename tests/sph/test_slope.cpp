@@ -225,8 +225,9 @@ TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfac
   // the thawed surface rows have no equilibrium from the first macro step on (docs/slope-scenes.md)
   auto run_with = [](double surface_C) {
     json j = tiny();
-    j["coupling"].erase("adaptive_scaling");
-    j["coupling"].erase("checkpoint_interval_s");
+    for (const char* k : {"adaptive_scaling", "checkpoint_interval_s", "time_scaling_max",
+                          "time_scaling_min", "mechanical_steps"})
+      j["coupling"].erase(k);
     j["coupling"]["quasi_static"] = {{"alpha", 0.8}, {"v_tol_m_s", 1e-3}, {"max_steps", 1500}};
     j["thermal"]["free_surface"]["T_C"] = surface_C;
     j["time"]["end_s"] = 4.0;
@@ -244,4 +245,14 @@ TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfac
   EXPECT_LE(qc.at("relaxation_steps_max").get<long>(), 20);
   EXPECT_GT(qt.at("unsettled_macro_steps").get<long>(), 0);
   EXPECT_LE(qt.at("first_unsettled_s").get<double>(), 2.0 + 1e-9);  // the first macro step
+  // the keys of the time scaling are refused beside it, and it needs its macro step
+  json j = tiny();
+  j["coupling"]["quasi_static"] = json::object();
+  expect_rejected(j, "adaptive_scaling");
+  j["coupling"].erase("adaptive_scaling");
+  expect_rejected(j, "time_scaling_max");
+  for (const char* k : {"adaptive_scaling", "time_scaling_max", "time_scaling_min",
+                        "mechanical_steps", "dt_h_max_s"})
+    j["coupling"].erase(k);
+  expect_rejected(j, "dt_h_max_s");
 }

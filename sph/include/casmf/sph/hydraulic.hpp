@@ -65,9 +65,9 @@ class HydraulicKernel {
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m
   double stored_volume = 0.0;      // sum of V C dpl, m^3 per m
   long sweeps_done = 0;
-  LinearCounters linear;             // the implicit solves
-  double wall_s = 0.0;               // time spent in the pore-water updates (set by the time loop)
-  double mass0 = 0.0;                // water_mass at the start of the run
+  LinearCounters linear;  // the implicit solves
+  double wall_s = 0.0;    // time spent in the pore-water updates (set by the time loop)
+  double mass0 = 0.0;     // water_mass at the start of the run
 
  private:
   double storage(std::size_t i) const;  // C (1/Pa)

@@ -8,6 +8,7 @@
 // freezing curve's steep capacity. A step whose Newton iteration fails is split in two halves
 // (implicit_heat_advance), down to 1/256 of the request, and then the run stops with a message.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "casmf/sph/heat.hpp"
@@ -26,6 +27,7 @@ struct ImplicitHeatOptions {
 struct ImplicitHeatCounters {
   long steps = 0, newton_iterations = 0, newton_max = 0, line_search_cuts = 0, splits = 0;
   LinearCounters linear;
+  std::string last_failure;  // why the last failed step failed (for the final message)
 };
 
 // One step of dt from the current P.T (properties() called at T^n). Returns false and leaves
