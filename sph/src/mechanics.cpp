@@ -404,6 +404,15 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
     opt.elastic_only = elastic_stage_ || !mm.plastic;
     const StepResult r = mm.model->integrate(st, in, opt);
     F_.status[i] = std::uint8_t(r.status);
+    if (r.status == Status::failed && st.p0 < kApexP0_Pa && in.T_np1 > kZeroCelsius) {
+      // a thawed particle dilated until its yield surface has shrunk onto the origin (free-surface
+      // particles of a thaw flow): sigma* = 0 is then the only admissible stress, which is the
+      // return the library could not reach numerically; counted and reported
+      for (int k = 0; k < 6; ++k) st.sig[k] = 0.0;
+#pragma omp atomic
+      ++apex_resets_;
+      continue;
+    }
     if (r.status == Status::failed) {
 #pragma omp critical
       if (failed < 0 || ii < failed) {

@@ -60,6 +60,7 @@ void Mechanics::save(CheckpointWriter& w) const {
   w.add("mech.step", std::int64_t{step_});
   w.add("mech.first", std::int64_t{first_ ? 1 : 0});
   w.add("mech.eta", eta_);
+  w.add("mech.apex_resets", std::int64_t{apex_resets_});
 }
 
 void Mechanics::load(const CheckpointReader& r) {
@@ -94,6 +95,11 @@ void Mechanics::load(const CheckpointReader& r) {
   step_ = long(step);
   first_ = first != 0;
   r.get("mech.eta", eta_);
+  if (r.has("mech.apex_resets")) {  // absent in older checkpoints
+    std::int64_t a = 0;
+    r.get("mech.apex_resets", a);
+    apex_resets_ = long(a);
+  }
   // the neighbour list as it was built
   const auto now = P.x;
   P.x = built;

@@ -573,6 +573,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
                  {"mechanical_steps", ls.mech_steps},
                  {"time_scaling", {{"min", S_min}, {"max", S_max}, {"history", hist}}},
                  {"dt_m_cfl_s", mech.stable_dt()},
+                 {"casmf_apex_resets", mech.apex_resets()},
                  {"geometry_rebuilds", ls.rebuilds},
                  {"particles", {{"real", n}, {"solid_total", Nm}}},
                  {"time_s",

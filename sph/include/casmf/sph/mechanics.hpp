@@ -176,6 +176,10 @@ class Mechanics {
   }
   // the fastest free real particle (m/s)
   double max_speed() const;
+  // CASM-F steps that failed on a thawed particle whose p0* had fallen below kApexP0_Pa, and took
+  // sigma* = 0 (the yield surface shrunk onto the origin) instead of stopping the run
+  long apex_resets() const { return apex_resets_; }
+  static constexpr double kApexP0_Pa = 1.0;
   const MechFields& fields() const { return F_; }
   MechFields& fields() { return F_; }
   const MechTimers& timers() const { return T_; }
@@ -215,8 +219,9 @@ class Mechanics {
   long step_ = 0;
   bool first_ = true;
   const std::vector<double>* undrained_ = nullptr;
-  double eta_ = 0.0;                  // damping in force
-  double local_damping_ = 0.0;        // Cundall's alpha, in dynamic relaxation only
+  double eta_ = 0.0;            // damping in force
+  double local_damping_ = 0.0;  // Cundall's alpha, in dynamic relaxation only
+  long apex_resets_ = 0;
   bool damp_all_ = true;              // the damping acts on every particle (gravity stage)
   bool elastic_stage_ = false;        // casm-f on its elastic law (gravity stage)
   std::vector<std::uint8_t> damped_;  // per particle: the scene's damping acts on it
