@@ -47,12 +47,7 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
   while (k < times.size()) {
     deriv();
     const StepLimits L = step_limits(m);
-    double dt = L.dt * (rk3 ? m.scene.rk3_factor : 1.0);
-    if (std::isfinite(L.max_dT_K)) {
-      double rmax = 0.0;
-      for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, std::abs(r[i]) / H.C_app[i]);
-      if (rmax > 0.0) dt = std::min(dt, L.max_dT_K / rmax);
-    }
+    double dt = cap_temperature_change(m, r, L.max_dT_K, L.dt * (rk3 ? m.scene.rk3_factor : 1.0));
     bool land = false;
     if (t + dt >= times[k] - 1e-12 * times[k]) {
       dt = times[k] - t;

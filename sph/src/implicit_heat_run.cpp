@@ -17,12 +17,8 @@ ImplicitHeatOptions implicit_heat_options(const Scene& s) {
 
 double implicit_heat_cap(Model& m, std::vector<double>& r, double dt) {
   if (!(m.scene.max_dT_K > 0.0)) return dt;
-  const auto& P = m.P();
   m.heat->rate(r);
-  double rmax = 0.0;
-  for (std::size_t i = 0; i < P.n_real; ++i)
-    if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / m.heat->C_app[i]);
-  return rmax > 0.0 ? std::min(dt, m.scene.max_dT_K / rmax) : dt;
+  return cap_temperature_change(m, r, m.scene.max_dT_K, dt);
 }
 
 void run_implicit_heat(Model& m, const std::vector<double>& times, const EventFn& on_event,

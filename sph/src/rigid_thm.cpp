@@ -93,13 +93,7 @@ void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on
     H.rate(r);
     ++res.rhs_evals;
     const StepLimits L = step_limits(m);
-    double dt = L.dt;
-    if (std::isfinite(L.max_dT_K)) {
-      double rmax = 0.0;
-      for (std::size_t i = 0; i < n; ++i)
-        if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / H.C_app[i]);
-      if (rmax > 0.0) dt = std::min(dt, L.max_dT_K / rmax);
-    }
+    double dt = cap_temperature_change(m, r, L.max_dT_K, L.dt);
     if (wint == "explicit") dt = std::min(dt, W.explicit_limit(m.h));
     if (hs.dt_max > 0.0) dt = std::min(dt, hs.dt_max);
     bool land = false;

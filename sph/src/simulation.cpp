@@ -85,6 +85,16 @@ StepLimits step_limits(const Model& m) {
   return L;
 }
 
+double cap_temperature_change(const Model& m, const std::vector<double>& r, double cap_K,
+                              double dt) {
+  if (!std::isfinite(cap_K)) return dt;
+  const auto& P = m.P();
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / m.heat->C_app[i]);
+  return rmax > 0.0 ? std::min(dt, cap_K / rmax) : dt;
+}
+
 double interpolate(const Model& m, const std::vector<double>& f, double x, double y) {
   const auto& P = m.P();
   const double tol2 = 1e-12 * m.scene.dx * m.scene.dx, r2max = 4.0 * m.h * m.h;
@@ -376,11 +386,7 @@ RunResult run(Model& m, const RunOptions& o) {
         {"newton_iterations_max", c.newton_max},
         {"line_search_cuts", c.line_search_cuts},
         {"step_splits", c.splits},
-        {"linear_iterations_mean",
-         c.linear.solves > 0 ? double(c.linear.iterations) / c.linear.solves : 0.0},
-        {"incomplete_lu_solves", c.linear.ilu_solves},
-        {"direct_fallbacks", c.linear.direct_fallbacks},
-        {"relative_residual_max", c.linear.residual_max}};
+        {"linear_solver", c.linear.summary()}};
   }
   j["steps"] = res.steps;
   j["simulated_time_s"] = res.sim_time;
@@ -425,14 +431,7 @@ RunResult run(Model& m, const RunOptions& o) {
         {"mass_balance_error_kg_per_m", M1 - m.hydro->mass0 - Min},
         {"reference_errors", hcmp.finish(m)}};
     if (s.hydraulic->integrator == "implicit")
-      j["hydraulic"]["linear_solver"] = {
-          {"solves", m.hydro->linear.solves},
-          {"iterations_mean", m.hydro->linear.solves > 0 ? double(m.hydro->linear.iterations) /
-                                                               double(m.hydro->linear.solves)
-                                                         : 0.0},
-          {"incomplete_lu_solves", m.hydro->linear.ilu_solves},
-          {"direct_fallbacks", m.hydro->linear.direct_fallbacks},
-          {"relative_residual_max", m.hydro->linear.residual_max}};
+      j["hydraulic"]["linear_solver"] = m.hydro->linear.summary();
   }
   if (m.mech) j["coupled"] = res.coupled;
   if (ccmp.active()) j["consolidation_reference"] = ccmp.finish();

@@ -210,12 +210,10 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
   w.add("heat.V", P.V);
   w.add("heat.T", P.T);
   const ImplicitHeatCounters& hc = m.heat_implicit;
-  w.add(
-      "heat.implicit",
-      std::vector<double>{double(hc.steps), double(hc.newton_iterations), double(hc.newton_max),
-                          double(hc.line_search_cuts), double(hc.splits), double(hc.linear.solves),
-                          double(hc.linear.iterations), double(hc.linear.ilu_solves),
-                          double(hc.linear.direct_fallbacks), hc.linear.residual_max});
+  std::vector<double> hv{double(hc.steps), double(hc.newton_iterations), double(hc.newton_max),
+                         double(hc.line_search_cuts), double(hc.splits)};
+  for (double x : hc.linear.pack()) hv.push_back(x);
+  w.add("heat.implicit", hv);
   if (m.hydro) {
     const HydraulicKernel& W = *m.hydro;
     w.add("water.pl", W.pl);
@@ -223,10 +221,7 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
     w.add("water.pl_init", W.pl_init);
     w.add("water.scalars", std::vector<double>{W.inflow_volume, W.stored_volume, W.mass0});
     w.add("water.sweeps", std::int64_t{W.sweeps_done});
-    w.add("water.linear",
-          std::vector<double>{double(W.linear.solves), double(W.linear.iterations),
-                              double(W.linear.ilu_solves), double(W.linear.direct_fallbacks),
-                              W.linear.residual_max});
+    w.add("water.linear", W.linear.pack());
   }
   m.mech->save(w);
   w.write(path);
@@ -281,9 +276,7 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
     ImplicitHeatCounters& hc = m.heat_implicit;
     hc.steps = long(h[0]), hc.newton_iterations = long(h[1]), hc.newton_max = long(h[2]);
     hc.line_search_cuts = long(h[3]), hc.splits = long(h[4]);
-    hc.linear.solves = long(h[5]), hc.linear.iterations = long(h[6]);
-    hc.linear.ilu_solves = long(h[7]), hc.linear.direct_fallbacks = long(h[8]);
-    hc.linear.residual_max = h[9];
+    hc.linear.unpack(std::vector<double>(h.begin() + 5, h.end()));
   }
   if (m.hydro) {
     HydraulicKernel& W = *m.hydro;
@@ -296,9 +289,7 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
     r.get("water.sweeps", v), W.sweeps_done = long(v);
     std::vector<double> lin;
     r.get("water.linear", lin, 5);
-    W.linear.solves = long(lin[0]), W.linear.iterations = long(lin[1]);
-    W.linear.ilu_solves = long(lin[2]), W.linear.direct_fallbacks = long(lin[3]);
-    W.linear.residual_max = lin[4];
+    W.linear.unpack(lin);
   }
   m.mech->load(r);
   // the heat/water geometry as it was last built, then the current positions and volumes
@@ -395,13 +386,7 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
       H.rate(r);
       ++res.rhs_evals;
       const StepLimits L = step_limits(m);
-      dt = std::min(dt, L.dt);
-      if (std::isfinite(L.max_dT_K)) {
-        double rmax = 0.0;
-        for (std::size_t i = 0; i < n; ++i)
-          if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / H.C_app[i]);
-        if (rmax > 0.0) dt = std::min(dt, L.max_dT_K / rmax);
-      }
+      dt = cap_temperature_change(m, r, L.max_dT_K, std::min(dt, L.dt));
     }
     if (wint == "explicit") dt = std::min(dt, W->explicit_limit(m.h));
     if (W && s.hydraulic->dt_max > 0.0) dt = std::min(dt, s.hydraulic->dt_max);
@@ -439,14 +424,12 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
       mech.begin_relaxation(qs->eta, qs->alpha);
       long j = 0;
       bool settled = false;
+      // the whole temperature change in the first step, none after it
+      if (thermal)
+        for (std::size_t i = 0; i < n; ++i) F.T_n[i] = T_old[i], F.T_np1[i] = P.T[i];
       for (; j < qs->max_steps; ++j) {
-        if (thermal) {
-          for (std::size_t i = 0; i < n; ++i) {
-            F.T_n[i] = j == 0 ? T_old[i] : P.T[i];
-            F.T_np1[i] = P.T[i];
-          }
-        }
         mech.step(dtm_cfl);
+        if (thermal && j == 0) std::copy(P.T.begin(), P.T.begin() + std::int64_t(n), F.T_n.begin());
         if (j + 1 >= qs->min_steps && mech.max_speed() < qs->v_tol) {
           settled = true;
           ++j;

@@ -56,6 +56,10 @@ struct StepLimits {
 };
 // Limits at the current state (properties() must have been called).
 StepLimits step_limits(const Model& m);
+// dt shortened so that the explicit-rate estimate dt |r_i| / C_app,i of no free particle's change
+// exceeds cap_K (r: the heat kernel's rate at the current state; an infinite cap leaves dt).
+double cap_temperature_change(const Model& m, const std::vector<double>& r, double cap_K,
+                              double dt);
 
 struct RunOptions {
   std::string out_dir;            // empty: no files

@@ -4,7 +4,9 @@
 // answer's residual is checked, so a fall-back never hides a bad solve.
 #pragma once
 #include <Eigen/SparseCore>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace casmf::sph {
 
@@ -13,6 +15,23 @@ using SpMat = Eigen::SparseMatrix<double>;
 struct LinearCounters {
   long solves = 0, iterations = 0, ilu_solves = 0, direct_fallbacks = 0;
   double residual_max = 0.0;  // largest relative residual of an accepted solve
+  // as five numbers for checkpoints, and back
+  std::vector<double> pack() const {
+    return {double(solves), double(iterations), double(ilu_solves), double(direct_fallbacks),
+            residual_max};
+  }
+  void unpack(const std::vector<double>& v) {
+    solves = long(v[0]), iterations = long(v[1]), ilu_solves = long(v[2]);
+    direct_fallbacks = long(v[3]), residual_max = v[4];
+  }
+  // the summary.json form
+  nlohmann::json summary() const {
+    return {{"solves", solves},
+            {"iterations_mean", solves > 0 ? double(iterations) / double(solves) : 0.0},
+            {"incomplete_lu_solves", ilu_solves},
+            {"direct_fallbacks", direct_fallbacks},
+            {"relative_residual_max", residual_max}};
+  }
 };
 
 // Solves A x = b from the guess with relative tolerance tol. The residual is measured against
