@@ -36,3 +36,6 @@ add_test(NAME install.consumer
                  -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
                  -DWORK=${CMAKE_BINARY_DIR}/install_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+
+# The thaw-mechanism closed forms (docs/thaw-mechanism.md): their own executable for now.
+add_subdirectory(thaw)
