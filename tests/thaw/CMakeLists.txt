@@ -7,6 +7,7 @@ endif()
 add_executable(test_thaw
   ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_closed_forms.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_neumann.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_scene_figures.cpp
   ${CMAKE_SOURCE_DIR}/sph/verification_thaw/thaw_closed_forms.cpp)
 target_include_directories(test_thaw PRIVATE ${CMAKE_SOURCE_DIR}/sph/verification_thaw)
 target_link_libraries(test_thaw PRIVATE GTest::gtest_main casmf_sph)
