@@ -2,7 +2,7 @@ if(NOT TARGET casmf_sph)
   return()
 endif()
 # The thaw-mechanism closed forms (docs/thaw-mechanism.md) and their tests, as their own
-# executable until they move into the verification target. The closed forms need Eigen/std only;
+# executable until they move into the verification target. The closed forms need std only;
 # the test links casmf_sph for the project's Neumann freezing solution (sph/reference.hpp).
 add_executable(test_thaw
   ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_closed_forms.cpp
