@@ -2,7 +2,8 @@
 // Morgenstern-Nixon thaw consolidation of a column, and the infinite thawing slope of McRoberts
 // and Morgenstern, with the friction angle from CASM-F's critical-state ratio M.
 // SI units; stresses and pore pressures compression-positive; x is depth below the thawed,
-// drained surface. Every function throws std::invalid_argument naming the bad input.
+// drained surface. Bad input throws std::invalid_argument naming it (with its unit); see also
+// neumann_thaw_alpha_newton and ThawConsolidation::degree_of_consolidation.
 #pragma once
 
 namespace casmf::sph::verification {
