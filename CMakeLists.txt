@@ -31,6 +31,8 @@ if(CASMF_BUILD_APPS)
   find_package(SUNDIALS REQUIRED)
   find_package(OpenMP REQUIRED)
   add_subdirectory(libcasmf/json)
+  add_subdirectory(interfaces/c)
+  add_subdirectory(interfaces/umat)
   add_subdirectory(driver)
   add_subdirectory(calibration)
   add_subdirectory(sph)
@@ -56,5 +58,10 @@ configure_package_config_file(cmake/casmfConfig.cmake.in ${CMAKE_BINARY_DIR}/cas
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/casmf)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/casmfConfigVersion.cmake
                                  COMPATIBILITY SameMajorVersion)
+# The C interface (libcasmf_c.so, casmf.h) and the UMAT (libcasmf_umat.so): docs/c-api.md, umat.md.
+if(CASMF_BUILD_APPS)
+  install(TARGETS casmf_c casmf_umat LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES interfaces/c/include/casmf.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 install(FILES ${CMAKE_BINARY_DIR}/casmfConfig.cmake ${CMAKE_BINARY_DIR}/casmfConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/casmf)
