@@ -36,3 +36,8 @@ add_test(NAME install.consumer
                  -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
                  -DWORK=${CMAKE_BINARY_DIR}/install_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+
+# The C interface and the UMAT (tests/interfaces).
+if(TARGET casmf_c)
+  add_subdirectory(interfaces)
+endif()

@@ -2,7 +2,8 @@
  * increment solved by Newton iterations with DDSDDE on the stress-controlled components, every
  * iteration restarting from the STRESS and STATEV of the start of the increment. The loading
  * comes from a plan file (the stages of a path file, format below); the rows it must reproduce
- * from `casmf path` (path.csv). Usage: umat_host PROPS_FILE PLAN_FILE PATH_CSV.
+ * from `casmf path` (path.csv, 12 digits; the final state from summary.json, 17 digits).
+ * Usage: umat_host PROPS_FILE PLAN_FILE PATH_CSV SUMMARY_JSON.
  *
  * Plan file (whitespace-separated): ntens T0 nstages / ntens initial STRESS values (sigma*, Pa,
  * Abaqus order) / per stage: increments T_end, ntens modes, ntens values. Temperatures in the
@@ -204,9 +205,48 @@ static void compare(long step) {
   }
 }
 
+/* The number after "key": in the "final" object of summary.json (full precision). */
+static double final_value(const char* json, const char* key) {
+  const char* f = strstr(json, "\"final\"");
+  char pat[64];
+  snprintf(pat, sizeof pat, "\"%s\":", key);
+  const char* k = f ? strstr(f, pat) : NULL;
+  return k ? strtod(k + strlen(pat), NULL) : NAN;
+}
+
+/* The final state against summary.json: p*, q, p0, s0, R, e, ev, ea, relative differences. */
+static double compare_final(const char* file) {
+  static char json[1 << 20];
+  FILE* f = fopen(file, "r");
+  if (!f) return NAN;
+  const size_t n = fread(json, 1, sizeof json - 1, f);
+  json[n] = '\0';
+  fclose(f);
+  double s[6] = {0}, e[6] = {0};
+  for (int a = 0; a < ntens; ++a) {
+    s[a] = stress[a];
+    e[a] = stran[a];
+  }
+  const double p = -(s[0] + s[1] + s[2]) / 3.0;
+  const double q = sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) +
+                               (s[2] - s[0]) * (s[2] - s[0])) +
+                        3.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
+  const double mine[8] = {p, q, statev[0], statev[1], statev[2], statev[3], -(e[0] + e[1] + e[2]),
+                          -e[2]};
+  static const char* keys[8] = {"p_star", "q", "p0", "s0", "R", "e", "ev", "ea"};
+  double worst = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    const double ref = final_value(json, keys[i]);
+    const double d = fabs(mine[i] - ref) / fmax(fabs(ref), i >= 6 ? 1e-3 : 1e-300);
+    printf("  final %-6s %.17g  driver %.17g  relative difference %.2e\n", keys[i], mine[i], ref, d);
+    worst = (d > worst || d != d) ? d : worst;
+  }
+  return worst;
+}
+
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    fprintf(stderr, "usage: umat_host PROPS_FILE PLAN_FILE PATH_CSV\n");
+  if (argc != 5) {
+    fprintf(stderr, "usage: umat_host PROPS_FILE PLAN_FILE PATH_CSV SUMMARY_JSON\n");
     return 2;
   }
   if (!read_inputs(argv[1], argv[2], argv[3])) return 3;
@@ -262,6 +302,8 @@ int main(int argc, char** argv) {
     printf("  max relative difference %-6s %.3e\n", err_name[i], err[i]);
     if (!(err[i] <= 1e-10)) bad = 1; /* a NaN fails */
   }
+  const double fin = compare_final(argv[4]);
+  if (!(fin <= 1e-10)) bad = 1;
   if (bad) fprintf(stderr, "umat_host: differences above 1e-10\n");
   return bad ? 1 : 0;
 }

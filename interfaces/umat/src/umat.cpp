@@ -1,6 +1,7 @@
 // CASM-F as an Abaqus-convention UMAT (docs/umat.md): Fortran calling convention (every argument
 // by reference, the hidden length of CMNAME last), PROPS in the flat layout of the C interface,
 // STATEV holding the internal variables, STRESS the solid-phase stress sigma*.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -165,7 +166,13 @@ extern "C" __attribute__((visibility("default"))) void umat_(
     in.deps = casmf::umat::strain_from_abaqus(gather(dstran, L));
     const Vec6 sig = casmf::umat::stress_from_abaqus(gather(stress, L));
     const casmf::MaterialState n = state_at_n(model, c->extras, sig, statev, model.suction(in.T_n));
-    const casmf::StepResult r = model.integrate(n, in);
+    casmf::StepResult r;
+    if (in.deps.allFinite()) {
+      r = model.integrate(n, in);
+    } else {  // a diverging global iteration: a numerical failure, not bad input
+      r.status = casmf::Status::failed;
+      r.step_factor = 0.25;
+    }
     if (r.status == casmf::Status::failed) {
       // Nothing is updated; the elastic tangent keeps DDSDDE usable until Abaqus cuts back.
       casmf::IntegrateOptions el;
@@ -182,7 +189,10 @@ extern "C" __attribute__((visibility("default"))) void umat_(
     }
     write_tangent(r, L, ddsdde, ddsddt);
     write_state(r, L, stress, statev, *nstatv);
-    *pnewdt = r.step_factor;
+    // PNEWDT < 1 makes Abaqus reject the increment: asked for when the library had to sub-step
+    // (a step too large for one Newton solve, tangent of the last sub-step only); a converged
+    // step keeps its size at least (the library's 0.7 after many iterations becomes 1).
+    *pnewdt = r.status == casmf::Status::substepped ? r.step_factor : std::max(1.0, r.step_factor);
   } catch (const std::exception& e) {
     // Bad input: STRESS and STATEV unchanged, DDSDDE zero, a cut-back requested and the message
     // on stderr once per thread and PROPS set (Abaqus stops at its minimum increment).
