@@ -11,14 +11,14 @@
 #include "umat_host_common.h"
 
 static int failures = 0;
-#define CHECK(cond, ...)                                                         \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      ++failures;                                                                \
+#define CHECK(cond, ...)                                                       \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
+      ++failures;                                                              \
       fprintf(stderr, "%s:%d: CHECK(%s) failed: ", __FILE__, __LINE__, #cond); \
-      fprintf(stderr, __VA_ARGS__);                                              \
-      fprintf(stderr, "\n");                                                     \
-    }                                                                            \
+      fprintf(stderr, __VA_ARGS__);                                            \
+      fprintf(stderr, "\n");                                                   \
+    }                                                                          \
   } while (0)
 
 static double props[34];
@@ -33,8 +33,7 @@ static void frozen_point(double* stress, double* statev, int ntens) {
   call_umat(stress, statev, D, dT, stran, dstran, Tf, -5.0, ntens, 14, props, 34, &pnewdt, 1);
   dstran[2] = -2e-3;
   dstran[3] = 1e-3;
-  call_umat(stress, statev, D, dT, stran, dstran, Tf - 5.0, 0.0, ntens, 14, props, 34, &pnewdt,
-            2);
+  call_umat(stress, statev, D, dT, stran, dstran, Tf - 5.0, 0.0, ntens, 14, props, 34, &pnewdt, 2);
 }
 
 static void test_tangent_fd(void) {
@@ -77,9 +76,10 @@ static void test_tangent_fd(void) {
     for (int a = 0; a < 6; ++a)
       worst_T = fmax(worst_T, fabs((sp[a] - sm[a]) / (2 * hT) - dT[a]) / bigT);
   }
-  printf("DDSDDE vs central differences in DSTRAN: %.2e of max |DDSDDE|; DDSDDT vs differences "
-         "in DTEMP: %.2e of max |DDSDDT| (%.4g Pa/K)\n",
-         worst, worst_T, bigT);
+  printf(
+      "DDSDDE vs central differences in DSTRAN: %.2e of max |DDSDDE|; DDSDDT vs differences "
+      "in DTEMP: %.2e of max |DDSDDT| (%.4g Pa/K)\n",
+      worst, worst_T, bigT);
   CHECK(worst < 1e-6, "DDSDDE off by %.3g", worst);
   CHECK(bigT > 0.0 && worst_T < 1e-5, "DDSDDT off by %.3g", worst_T);
 }
@@ -100,8 +100,10 @@ static void test_plane_strain(void) {
       big = fmax(big, fabs(D6[b * 6 + a]));
     }
   }
-  CHECK(ds < 1e-14 && dd <= 1e-14 * big && p4 == p6, "plane strain differs: stress %.3g, "
-        "DDSDDE %.3g", ds, dd / big);
+  CHECK(ds < 1e-14 && dd <= 1e-14 * big && p4 == p6,
+        "plane strain differs: stress %.3g, "
+        "DDSDDE %.3g",
+        ds, dd / big);
   CHECK(fabs(s6[4]) < 1e-9 * fabs(s6[2]) && fabs(s6[5]) < 1e-9 * fabs(s6[2]), "13, 23 stress");
 }
 
@@ -170,8 +172,8 @@ static void test_pnewdt(void) {
     ++accepted;
     dt = fmin(dt * pnewdt, 1.0 - t);
   }
-  printf("Abaqus-style loop: %d increments accepted, %d cut back; axial stress %.6g Pa\n",
-         accepted, cut, s[2]);
+  printf("Abaqus-style loop: %d increments accepted, %d cut back; axial stress %.6g Pa\n", accepted,
+         cut, s[2]);
   CHECK(t >= 1.0 && cut >= 1 && accepted >= 2, "loop: t %g, %d cut backs", t, cut);
   CHECK(fabs(eps[2] + 0.25) < 1e-12 && s[2] < s0[2] && isfinite(s[2]), "final strain %.17g",
         eps[2]);

@@ -231,14 +231,15 @@ static double compare_final(const char* file) {
   const double q = sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) +
                                (s[2] - s[0]) * (s[2] - s[0])) +
                         3.0 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
-  const double mine[8] = {p, q, statev[0], statev[1], statev[2], statev[3], -(e[0] + e[1] + e[2]),
-                          -e[2]};
+  const double mine[8] = {
+      p, q, statev[0], statev[1], statev[2], statev[3], -(e[0] + e[1] + e[2]), -e[2]};
   static const char* keys[8] = {"p_star", "q", "p0", "s0", "R", "e", "ev", "ea"};
   double worst = 0.0;
   for (int i = 0; i < 8; ++i) {
     const double ref = final_value(json, keys[i]);
     const double d = fabs(mine[i] - ref) / fmax(fabs(ref), i >= 6 ? 1e-3 : 1e-300);
-    printf("  final %-6s %.17g  driver %.17g  relative difference %.2e\n", keys[i], mine[i], ref, d);
+    printf("  final %-6s %.17g  driver %.17g  relative difference %.2e\n", keys[i], mine[i], ref,
+           d);
     worst = (d > worst || d != d) ? d : worst;
   }
   return worst;
