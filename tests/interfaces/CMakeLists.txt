@@ -7,14 +7,15 @@ file(MAKE_DIRECTORY ${out})
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 add_executable(test_c_api test_c_api.c)
-target_link_libraries(test_c_api PRIVATE casmf_c m)
+find_package(Threads REQUIRED)
+target_link_libraries(test_c_api PRIVATE casmf_c m Threads::Threads)
 set_target_properties(test_c_api PROPERTIES C_STANDARD 11 RUNTIME_OUTPUT_DIRECTORY ${out})
 add_test(NAME interfaces.c_api COMMAND test_c_api ${CMAKE_SOURCE_DIR}/data ${out})
 
 add_executable(umat_host umat_host.c)
 add_executable(test_umat test_umat.c)
 foreach(t umat_host test_umat)
-  target_link_libraries(${t} PRIVATE casmf_umat m)
+  target_link_libraries(${t} PRIVATE casmf_umat m Threads::Threads)
   set_target_properties(${t} PROPERTIES C_STANDARD 11 RUNTIME_OUTPUT_DIRECTORY ${out})
 endforeach()
 
@@ -59,3 +60,14 @@ foreach(p umat_triaxial umat_thaw umat_plane_strain)
                          FIXTURES_REQUIRED "umat_props;path_${p}")
   endif()
 endforeach()
+
+# The examples of docs/c-api.md and docs/umat.md, built against the installed files.
+set(fc "")
+if(CMAKE_Fortran_COMPILER)
+  set(fc ${CMAKE_Fortran_COMPILER})
+endif()
+add_test(NAME interfaces.doc_examples
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK=${out}/doc_examples
+                 -DSRC_DIR=${CMAKE_SOURCE_DIR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                 -DCC=${CMAKE_C_COMPILER} -DFC=${fc}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_doc_examples.cmake)

@@ -3,6 +3,7 @@
  * the documented code and a message naming the key. Usage: test_c_api DATA_DIR SCRATCH_DIR. */
 #include <casmf.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -262,6 +263,54 @@ static void test_bad_input(void) {
   casmf_material_free(good);
 }
 
+/* One material shared by threads, each integrating its own path into its own state and result:
+ * the same bits as the same paths run one after the other. */
+typedef struct {
+  const casmf_material* m;
+  int which;
+  double out[CASMF_NSTATE];
+  int rc;
+} job;
+
+static void* run_job(void* arg) {
+  job* j = (job*)arg;
+  casmf_state* s = NULL;
+  casmf_state_new(&s);
+  const double sig[6] = {-2e6, -2e6, -2e6, 0, 0, 0};
+  const double T = 273.15 - 1.0 - j->which;
+  char buf[256];
+  j->rc =
+      casmf_state_init(s, j->m, sig, 7.55e6, 11.33e6, 0.8, casmf_suction(j->m, T), buf, sizeof buf);
+  casmf_step st = step_at(T);
+  st.deps[0] = st.deps[1] = 1e-4 * (1 + j->which);
+  st.deps[2] = -3e-4;
+  st.deps[3] = 5e-5 * j->which;
+  casmf_result r;
+  for (int k = 0; k < 200 && j->rc == CASMF_OK; ++k)
+    j->rc = casmf_integrate(j->m, s, s, &st, NULL, &r);
+  casmf_state_get(s, j->out, CASMF_NSTATE);
+  casmf_state_free(s);
+  return NULL;
+}
+
+static void test_threads(void) {
+  casmf_material* m = load("table2.json");
+  job serial[4], par[4];
+  pthread_t th[4];
+  for (int i = 0; i < 4; ++i) {
+    serial[i].m = par[i].m = m;
+    serial[i].which = par[i].which = i;
+    run_job(&serial[i]);
+  }
+  for (int i = 0; i < 4; ++i) pthread_create(&th[i], NULL, run_job, &par[i]);
+  for (int i = 0; i < 4; ++i) pthread_join(th[i], NULL);
+  for (int i = 0; i < 4; ++i)
+    CHECK(serial[i].rc == CASMF_OK && par[i].rc == CASMF_OK &&
+              memcmp(serial[i].out, par[i].out, sizeof par[i].out) == 0,
+          "thread %d differs from the serial run", i);
+  casmf_material_free(m);
+}
+
 int main(int argc, char** argv) {
   if (argc != 3) {
     fprintf(stderr, "usage: test_c_api DATA_DIR SCRATCH_DIR\n");
@@ -273,6 +322,7 @@ int main(int argc, char** argv) {
   test_elastic_shear_flat();
   test_tangent_fd();
   test_bad_input();
+  test_threads();
   if (failures) {
     fprintf(stderr, "test_c_api: %d check(s) failed\n", failures);
     return 1;

@@ -4,6 +4,7 @@
  * Abaqus's cut-back loop, and bad NPROPS/NTENS/NSTATV/PROPS rejected.
  * Usage: test_umat PROPS_FILE (kelvin PROPS of Table 2, from casmf_umat_props). */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -206,6 +207,48 @@ static void test_bad_input(void) {
   expect_rejected("STATEV not initialised", 6, 14, p, 34);
 }
 
+/* Threads calling umat_ with two PROPS sets in turn (each thread keeps the model of the last
+ * PROPS it saw): the same bits as one thread. */
+typedef struct {
+  int which;
+  double out[12];
+} job;
+
+static void* run_job(void* arg) {
+  job* j = (job*)arg;
+  double pa[34], pb[34];
+  memcpy(pa, props, sizeof pa);
+  memcpy(pb, props, sizeof pb);
+  pb[5] = 1.0 + 0.1 * j->which; /* M, not the 1.5 of Table 2 */
+  double sa[6], va[14], sb[6], vb[14], D[36], dT[6], pn;
+  const double stran[6] = {0}, d[6] = {1e-4, 1e-4, -4e-4, 1e-4 * j->which, 0, 0};
+  for (int a = 0; a < 6; ++a) sa[a] = sb[a] = a < 3 ? -3e5 : 0.0;
+  memset(va, 0, sizeof va);
+  memset(vb, 0, sizeof vb);
+  for (int k = 0; k < 100; ++k) {
+    call_umat(sa, va, D, dT, stran, d, Tf - 3.0, 0.0, 6, 14, pa, 34, &pn, k + 1);
+    call_umat(sb, vb, D, dT, stran, d, Tf - 3.0, 0.0, 6, 14, pb, 34, &pn, k + 1);
+  }
+  memcpy(j->out, sa, sizeof sa);
+  memcpy(j->out + 6, sb, sizeof sb);
+  return NULL;
+}
+
+static void test_threads(void) {
+  job serial[4], par[4];
+  pthread_t th[4];
+  for (int i = 0; i < 4; ++i) {
+    serial[i].which = par[i].which = i;
+    run_job(&serial[i]);
+  }
+  for (int i = 0; i < 4; ++i) pthread_create(&th[i], NULL, run_job, &par[i]);
+  for (int i = 0; i < 4; ++i) pthread_join(th[i], NULL);
+  for (int i = 0; i < 4; ++i)
+    CHECK(memcmp(serial[i].out, par[i].out, sizeof par[i].out) == 0 &&
+              serial[i].out[2] != serial[i].out[8],
+          "thread %d differs from the serial run (or the two PROPS sets agree)", i);
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     fprintf(stderr, "usage: test_umat PROPS_FILE\n");
@@ -224,6 +267,7 @@ int main(int argc, char** argv) {
   test_celsius();
   test_pnewdt();
   test_bad_input();
+  test_threads();
   if (failures) {
     fprintf(stderr, "test_umat: %d check(s) failed\n", failures);
     return 1;
