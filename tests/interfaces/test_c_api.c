@@ -167,6 +167,40 @@ static void test_tangent_fd(void) {
   casmf_material_free(m);
 }
 
+/* A prescribed suction equal to that of the temperatures gives the temperature-driven step; a
+ * different one does not. */
+static void test_prescribed_suction(void) {
+  casmf_material* m = load("table1.json");
+  const double Tn = 273.15 - 3.0, Tn1 = 273.15 - 3.5;
+  const double sig[6] = {-4e5, -4e5, -5e5, 0, 0, 0};
+  casmf_state *s = NULL, *w = NULL;
+  casmf_state_new(&s);
+  casmf_state_new(&w);
+  CHECK(casmf_state_init(s, m, sig, 6.5e5, 4e6, 1.21, casmf_suction(m, Tn), msg, sizeof msg) ==
+            CASMF_OK,
+        "%s", msg);
+  casmf_step a = step_at(Tn);
+  a.T_np1 = Tn1;
+  a.deps[2] = -5e-4;
+  casmf_step b = a;
+  b.prescribed_suction = 1;
+  b.si_n = casmf_suction(m, Tn);
+  b.si_np1 = casmf_suction(m, Tn1);
+  casmf_result ra, rb;
+  CHECK(casmf_integrate(m, s, w, &a, NULL, &ra) == CASMF_OK, "%s", ra.message);
+  CHECK(casmf_integrate(m, s, w, &b, NULL, &rb) == CASMF_OK, "%s", rb.message);
+  CHECK(memcmp(ra.stress, rb.stress, sizeof ra.stress) == 0 && ra.si == rb.si && ra.Sr == rb.Sr,
+        "prescribed suction of the temperatures differs: %.17g vs %.17g", ra.stress[2],
+        rb.stress[2]);
+  b.si_np1 *= 1.5;
+  CHECK(casmf_integrate(m, s, w, &b, NULL, &rb) == CASMF_OK, "%s", rb.message);
+  CHECK(rb.si == b.si_np1 && fabs(rb.stress[0] - ra.stress[0]) > 1.0,
+        "a larger prescribed suction changed nothing");
+  casmf_state_free(s);
+  casmf_state_free(w);
+  casmf_material_free(m);
+}
+
 static void expect(int rc, int code, const char* text, const char* where) {
   CHECK(rc == code, "%s: code %d (%s), expected %d (%s); message: %s", where, rc,
         casmf_code_name(rc), code, casmf_code_name(code), msg);
@@ -321,6 +355,7 @@ int main(int argc, char** argv) {
   test_elastic_unloading();
   test_elastic_shear_flat();
   test_tangent_fd();
+  test_prescribed_suction();
   test_bad_input();
   test_threads();
   if (failures) {
