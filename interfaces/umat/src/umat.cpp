@@ -34,17 +34,15 @@ struct Cache {
   std::optional<casmf::CasmfModel> model;
   casmf::flat::Extras extras;
   std::string error;  // non-empty when these PROPS are bad
-  bool reported = false;
 };
 
-Cache& cached_model(const double* props) {
+const Cache& cached_model(const double* props) {
   thread_local Cache c;
   if (c.filled && std::memcmp(c.props.data(), props, sizeof c.props) == 0) return c;
   std::memcpy(c.props.data(), props, sizeof c.props);
   c.filled = true;
   c.model.reset();
   c.error.clear();
-  c.reported = false;
   try {
     c.model.emplace(casmf::flat::params_from_flat(props, &c.extras));
   } catch (const std::exception& e) {
@@ -119,6 +117,35 @@ void write_state(const casmf::StepResult& r, const Layout& L, double* stress, do
   for (int i = 0; i < std::min(nstatv, kStatevAll); ++i) statev[i] = out[i];
 }
 
+// What is wrong with the sizes Abaqus passes, or "".
+std::string argument_error(int ndi, int nshr, int ntens, int nprops, int nstatv) {
+  auto str = [](int i) { return std::to_string(i); };
+  if (ndi != 3 || !((nshr == 3 && ntens == 6) || (nshr == 1 && ntens == 4)))
+    return "expected NDI = 3 with NSHR = 3, NTENS = 6 (3D) or NSHR = 1, NTENS = 4 (plane strain, "
+           "axisymmetric); got NDI = " +
+           str(ndi) + ", NSHR = " + str(nshr) + ", NTENS = " + str(ntens);
+  if (nprops != casmf::flat::kNProps)
+    return "expected NPROPS = " + str(casmf::flat::kNProps) + " (docs/umat.md), got " + str(nprops);
+  if (nstatv < kStatevState)
+    return "expected NSTATV >= 7 (14 with the outputs, docs/umat.md), got " + str(nstatv);
+  return "";
+}
+
+// A failed step: STRESS and STATEV(1-7) stay, DDSDDE is the elastic tangent at the start state
+// (usable until Abaqus cuts back), STATEV(11) = 4.
+void write_failure(const casmf::CasmfModel& model, const casmf::MaterialState& n,
+                   const casmf::StepInput& in, double step_factor, const Layout& L, double* statev,
+                   int nstatv, double* ddsdde, double* ddsddt) {
+  casmf::IntegrateOptions el;
+  el.elastic_only = true;
+  casmf::StepInput zero = in;
+  zero.deps = Vec6::Zero();
+  zero.T_np1 = in.T_n;
+  write_tangent(model.integrate(n, zero, el), L, ddsdde, ddsddt);
+  if (nstatv > kStatus) statev[kStatus] = double(int(casmf::Status::failed));
+  if (nstatv > kFactor) statev[kFactor] = step_factor;
+}
+
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) void umat_(
@@ -133,20 +160,8 @@ extern "C" __attribute__((visibility("default"))) void umat_(
     const int* /*jstep*/, const int* /*kinc*/, std::size_t cmname_len) {
   Layout L;
   L.ntens = *ntens;
-  std::string bad;
-  if (*ndi != 3 || !((*nshr == 3 && *ntens == 6) || (*nshr == 1 && *ntens == 4)))
-    bad =
-        "expected NDI = 3 with NSHR = 3, NTENS = 6 (3D) or NSHR = 1, NTENS = 4 (plane strain, "
-        "axisymmetric); got NDI = " +
-        std::to_string(*ndi) + ", NSHR = " + std::to_string(*nshr) +
-        ", NTENS = " + std::to_string(*ntens);
-  else if (*nprops != casmf::flat::kNProps)
-    bad = "expected NPROPS = " + std::to_string(casmf::flat::kNProps) + " (docs/umat.md), got " +
-          std::to_string(*nprops);
-  else if (*nstatv < kStatevState)
-    bad =
-        "expected NSTATV >= 7 (14 with the outputs, docs/umat.md), got " + std::to_string(*nstatv);
-  Cache* c = bad.empty() ? &cached_model(props) : nullptr;
+  std::string bad = argument_error(*ndi, *nshr, *ntens, *nprops, *nstatv);
+  const Cache* c = bad.empty() ? &cached_model(props) : nullptr;
   if (c && !c->model) bad = c->error;
   if (bad.empty()) {  // no heat from the mechanics
     *rpl = 0.0;
@@ -174,16 +189,7 @@ extern "C" __attribute__((visibility("default"))) void umat_(
       r.step_factor = 0.25;
     }
     if (r.status == casmf::Status::failed) {
-      // Nothing is updated; the elastic tangent keeps DDSDDE usable until Abaqus cuts back.
-      casmf::IntegrateOptions el;
-      el.elastic_only = true;
-      casmf::StepInput zero = in;
-      zero.deps = Vec6::Zero();
-      zero.T_np1 = in.T_n;
-      casmf::StepResult e = model.integrate(n, zero, el);
-      write_tangent(e, L, ddsdde, ddsddt);
-      if (*nstatv > kStatus) statev[kStatus] = double(int(casmf::Status::failed));
-      if (*nstatv > kFactor) statev[kFactor] = r.step_factor;
+      write_failure(model, n, in, r.step_factor, L, statev, *nstatv, ddsdde, ddsddt);
       *pnewdt = r.step_factor;
       return;
     }
@@ -195,10 +201,10 @@ extern "C" __attribute__((visibility("default"))) void umat_(
     *pnewdt = r.status == casmf::Status::substepped ? r.step_factor : std::max(1.0, r.step_factor);
   } catch (const std::exception& e) {
     // Bad input: STRESS and STATEV unchanged, DDSDDE zero, a cut-back requested and the message
-    // on stderr once per thread and PROPS set (Abaqus stops at its minimum increment).
-    const bool once = c == nullptr || !c->reported;
-    if (c) c->reported = true;
-    if (once) report(e.what(), cmname, cmname_len, *noel, *npt);
+    // on stderr, once per thread until another message (Abaqus stops at its minimum increment).
+    thread_local std::string last;
+    if (last != e.what()) report(e.what(), cmname, cmname_len, *noel, *npt);
+    last = e.what();
     for (int k = 0; k < L.ntens * L.ntens && L.ntens > 0 && L.ntens <= 6; ++k) ddsdde[k] = 0.0;
     if (*nstatv > kStatus) statev[kStatus] = kBadInput;
     *pnewdt = 0.25;
