@@ -81,8 +81,8 @@ casmf::MaterialState state_at_n(const casmf::CasmfModel& model, const casmf::fla
   }
   if (!(x.p0 > 0.0 && x.e0 > 0.0))
     throw casmf::ParameterError("STATEV(1)",
-                                "is 0 (not initialised) and PROPS(32) initial.p0 "
-                                "or PROPS(34) initial.e0 is 0: give one of them");
+                                "is 0 (not initialised), so PROPS(32) initial.p0 (Pa) and "
+                                "PROPS(34) initial.e0 (-) must be positive; or set STATEV");
   return model.initial_state(sig, x.p0, std::max(x.s0, si_n), x.e0, si_n);
 }
 
