@@ -3,11 +3,13 @@
  * against the 3D call, TEMP in degC against kelvin, PNEWDT < 1 on a too-large step with
  * Abaqus's cut-back loop, and bad NPROPS/NTENS/NSTATV/PROPS rejected.
  * Usage: test_umat PROPS_FILE (kelvin PROPS of Table 2, from casmf_umat_props). */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "umat_host_common.h"
 
@@ -180,14 +182,27 @@ static void test_pnewdt(void) {
         eps[2]);
 }
 
-/* Bad input: STRESS and STATEV(1..7) unchanged, DDSDDE zero, STATEV(11) = -3, PNEWDT 0.25. */
-static void expect_rejected(const char* what, int ntens, int nstatv, const double* p, int nprops) {
+/* Bad input: STRESS and STATEV(1..7) unchanged, DDSDDE zero, STATEV(11) = -3, PNEWDT 0.25, and
+ * the message on stderr naming what is wrong (`text`). */
+static void expect_rejected(const char* what, int ntens, int nstatv, const double* p, int nprops,
+                            const char* text) {
   double s[6] = {-3e5, -3e5, -3e5, 0, 0, 0}, v[14] = {0}, D[36], dT[6], pnewdt;
   const double stran[6] = {0}, d[6] = {0, 0, -1e-4, 0, 0, 0};
   for (int k = 0; k < 36; ++k) D[k] = 1.0;
-  fprintf(stderr, "(%s, expected message:) ", what);
-  fflush(stderr);
+  fflush(stderr); /* catch stderr in a temporary file */
+  const int saved = dup(2);
+  FILE* t = tmpfile();
+  dup2(fileno(t), 2);
   call_umat(s, v, D, dT, stran, d, Tf, 0.0, ntens, nstatv, p, nprops, &pnewdt, 1);
+  fflush(stderr);
+  dup2(saved, 2);
+  close(saved);
+  char buf[1024] = {0};
+  rewind(t);
+  const size_t n = fread(buf, 1, sizeof buf - 1, t);
+  buf[n] = '\0';
+  fclose(t);
+  CHECK(strstr(buf, text) != NULL, "%s: message \"%s\" does not name \"%s\"", what, buf, text);
   int zero = 1;
   for (int k = 0; k < ntens * ntens && ntens <= 6; ++k) zero = zero && D[k] == 0.0;
   CHECK(pnewdt == 0.25 && s[2] == -3e5 && v[0] == 0.0 && zero, "%s: PNEWDT %g", what, pnewdt);
@@ -197,14 +212,19 @@ static void expect_rejected(const char* what, int ntens, int nstatv, const doubl
 static void test_bad_input(void) {
   double p[34];
   memcpy(p, props, sizeof p);
-  expect_rejected("NPROPS 33", 6, 14, p, 33);
-  expect_rejected("NTENS 3 (plane stress)", 3, 14, p, 34);
-  expect_rejected("NSTATV 5", 6, 5, p, 34);
+  expect_rejected("NPROPS 33", 6, 14, p, 33, "expected NPROPS = 34");
+  expect_rejected("NTENS 3 (plane stress)", 3, 14, p, 34, "got NDI = 3, NSHR = 0, NTENS = 3");
+  expect_rejected("NSTATV 5", 6, 5, p, 34, "expected NSTATV >= 7");
   p[1] = 0.5; /* kappa > lambda0 */
-  expect_rejected("kappa > lambda0", 6, 14, p, 34);
+  expect_rejected("kappa > lambda0", 6, 14, p, 34, "PROPS(1) lambda0: expected lambda0 > kappa");
+  memcpy(p, props, sizeof p);
+  p[13] = 2.0;
+  expect_rejected("subloading 2", 6, 14, p, 34, "PROPS(14) subloading");
   memcpy(p, props, sizeof p);
   p[31] = 0.0; /* no initial p0 with STATEV(1) = 0 */
-  expect_rejected("STATEV not initialised", 6, 14, p, 34);
+  expect_rejected("STATEV not initialised", 6, 14, p, 34, "STATEV(1): is 0 (not initialised)");
+  memcpy(p, props, sizeof p);
+  expect_rejected("NTENS 3 again", 3, 14, p, 34, "NTENS = 3"); /* printed again after others */
 }
 
 /* Threads calling umat_ with two PROPS sets in turn (each thread keeps the model of the last
