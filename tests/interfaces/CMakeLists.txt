@@ -19,14 +19,17 @@ foreach(t umat_host test_umat)
   set_target_properties(${t} PROPERTIES C_STANDARD 11 RUNTIME_OUTPUT_DIRECTORY ${out})
 endforeach()
 
-# PROPS of the two materials: Table 2 with TEMP in kelvin, Table 1 with TEMP in degC.
+# PROPS: Table 2 with TEMP in kelvin, Table 1 with TEMP in degC, Table 2 with a thermal
+# expansion (alpha_T 3e-5 1/K) in kelvin.
 add_test(NAME interfaces.props_table2
          COMMAND casmf_umat_props ${CMAKE_SOURCE_DIR}/data/params/table2.json --out ${out}/table2_K.props)
 add_test(NAME interfaces.props_table1
          COMMAND casmf_umat_props ${CMAKE_SOURCE_DIR}/data/params/table1.json --celsius
                  --out ${out}/table1_C.props)
-set_tests_properties(interfaces.props_table2 interfaces.props_table1 PROPERTIES
-                     FIXTURES_SETUP umat_props)
+add_test(NAME interfaces.props_table2_alpha
+         COMMAND casmf_umat_props ${data}/table2_alpha.json --out ${out}/table2_alpha_K.props)
+set_tests_properties(interfaces.props_table2 interfaces.props_table1
+                     interfaces.props_table2_alpha PROPERTIES FIXTURES_SETUP umat_props)
 add_test(NAME interfaces.umat COMMAND test_umat ${out}/table2_K.props)
 set_tests_properties(interfaces.umat PROPERTIES FIXTURES_REQUIRED umat_props)
 
@@ -44,7 +47,7 @@ endif()
 
 # path -> PROPS file of its material
 set(props_umat_triaxial table2_K.props)
-set(props_umat_plane_strain table2_K.props)
+set(props_umat_plane_strain table2_alpha_K.props)
 set(props_umat_thaw table1_C.props)
 foreach(p umat_triaxial umat_thaw umat_plane_strain)
   add_test(NAME interfaces.path_${p}
