@@ -39,3 +39,7 @@ add_test(NAME install.consumer
 
 # The thaw-mechanism closed forms (docs/thaw-mechanism.md): their own executable for now.
 add_subdirectory(thaw)
+# The C interface and the UMAT (tests/interfaces).
+if(TARGET casmf_c)
+  add_subdirectory(interfaces)
+endif()
