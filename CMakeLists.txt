@@ -12,6 +12,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(CASMF_BUILD_APPS "Build the casmf executable and the rooms above libcasmf" ON)
 option(CASMF_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CASMF_BUILD_PYTHON "Build the Python module casmf (interfaces/python, pybind11-dev)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -37,10 +38,24 @@ if(CASMF_BUILD_APPS)
   add_subdirectory(app)
 endif()
 
+if(CASMF_BUILD_PYTHON AND CASMF_BUILD_APPS)
+  # Debian's interpreter (it has numpy, scipy, matplotlib and pytest) unless told otherwise.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  add_subdirectory(interfaces/python)
+endif()
+
 if(CASMF_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_subdirectory(tests)
+  if(CASMF_BUILD_PYTHON AND CASMF_BUILD_APPS)
+    add_subdirectory(tests/python)
+  endif()
 endif()
 
 # Installation: the core library (Eigen only) and its CMake package.

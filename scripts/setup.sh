@@ -2,7 +2,8 @@
 # Installs the Debian packages casmf needs, only those that are missing, so a second run is fast.
 set -euo pipefail
 pkgs=(build-essential cmake git libeigen3-dev libsundials-dev libgtest-dev nlohmann-json3-dev
-      libceres-dev python3-matplotlib python3-numpy clang-format)
+      libceres-dev python3-matplotlib python3-numpy clang-format
+      pybind11-dev python3-dev python3-pytest)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
