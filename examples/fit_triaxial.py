@@ -99,8 +99,9 @@ if opts.quick:
 run = casmf.run_path({"material": calibrated.to_dict(), "initial": e["initial"],
                       "stages": stages, "substep_tolerance": 0.0})
 shear = run["stage"] == 3
-print(f"run_path: q at 15 % = {run['q'][shear][-1] / 1e6:.4f} MPa; "
-      f"calibrate's curve: {fit.experiments[0].model['q'][-1] / 1e6:.4f} MPa")
+q_path, q_fit = run["q"][shear][-1], fit.experiments[0].model["q"][-1]
+print(f"run_path: q at 15 % = {q_path / 1e6:.6f} MPa; calibrate's curve: {q_fit / 1e6:.6f} MPa "
+      f"(relative difference {abs(q_path / q_fit - 1):.1e})")
 
 # %% [markdown]
 # ## The figure
@@ -123,7 +124,7 @@ aq.set(xlabel="axial strain (%)", ylabel="q (MPa)", title="deviatoric stress")
 av.set(xlabel="axial strain (%)", ylabel="volumetric strain, dilation + (%)",
        title="volume change")
 aq.legend(fontsize=7)
-values = ", ".join(f"{n} = {v:.4g}" for n, v in fit.values.items())
+values = ", ".join(f"{n} = {v:.4g}" for n, v in fit.fitted.items())
 fig.suptitle(f"fit of the -5 degC test (synthetic Table 2 data): {values}", fontsize=9)
 fig.tight_layout()
 png = os.path.join(opts.out, "fit_triaxial.png")

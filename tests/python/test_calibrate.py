@@ -33,16 +33,16 @@ def test_calibrate_matches_the_command_line(tmp_path):
     proc = run_cli("calibrate", cf, "--out", tmp_path / "cli", "--no-plots", "--quiet")
     assert proc.returncode == 0, proc.stderr
     cli = json.load(open(tmp_path / "cli" / "summary.json"))
-    r = casmf.calibrate(j, out=tmp_path / "py")
+    r = casmf.calibrate(j, out=tmp_path / "py", base_dir=tmp_path)
     assert r.usable and r.names == ["M", "R0"]
     fitted = {p["name"]: p["fitted"] for p in cli["parameters"]}
     for name, x in zip(r.names, r.x):
         assert x == pytest.approx(fitted[name], rel=1e-12), name
     # the fit finds Table 2 again (M = 1.5, R0 = 50) within the 2 % noise of the data
-    print(f"fitted M = {r.values['M']:.6g} (Table 2: 1.5), R0 = {r.values['R0']:.6g} (50); "
+    print(f"fitted M = {r.fitted['M']:.6g} (Table 2: 1.5), R0 = {r.fitted['R0']:.6g} (50); "
           f"cost {r.cost:.3e}, {r.iterations} iterations, {r.evaluations} evaluations, "
           f"{r.seconds:.2f} s")
-    assert abs(r.values["M"] / 1.5 - 1) < 0.02 and abs(r.values["R0"] / 50 - 1) < 0.2
+    assert abs(r.fitted["M"] / 1.5 - 1) < 0.02 and abs(r.fitted["R0"] / 50 - 1) < 0.2
     assert r.correlation.shape == (2, 2) and np.allclose(np.diag(r.correlation), 1.0)
     assert np.all(r.standard_error > 0)
     fit, pred = r.experiments
@@ -58,7 +58,7 @@ def test_calibrate_matches_the_command_line(tmp_path):
             str(cf), str(tmp_path / casmf.DICT_FILE_NAME)), f
     # the calibrated material is a material
     m = casmf.Material(r.material)
-    assert m["M"] == r.values["M"] and m["R0"] == r.values["R0"]
+    assert m["M"] == r.fitted["M"] and m["R0"] == r.fitted["R0"]
 
 
 def test_bad_config_raises_the_command_line_message(tmp_path):

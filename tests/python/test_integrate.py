@@ -180,3 +180,32 @@ def test_bad_arguments():
     with pytest.raises(casmf.ParameterError) as e:
         T1.initial_state(p=5e6, p0=0.65e6, si=0.0)
     assert e.value.key == "initial"
+
+
+def test_batch_releases_the_gil():
+    """Another Python thread runs while a batch is integrated: it wakes every 0.1 ms and counts;
+    with the GIL held through the C++ loop it could not count at all until the call returned."""
+    import threading
+    import time
+
+    states, deps, T = batch_inputs(200)
+    reps = 100
+    states, deps, T = np.tile(states, (reps, 1)), np.tile(deps, (reps, 1)), np.tile(T, (reps, 1))
+    count, stop = [0], threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(1e-4)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    time.sleep(0.01)
+    c0, t0 = count[0], time.perf_counter()
+    casmf.integrate_batch(T1, states, deps, T_C=T)
+    c1, dt = count[0], time.perf_counter() - t0
+    stop.set()
+    t.join()
+    print(f"{len(states)} points in {dt:.3f} s ({len(states) / dt:.0f} per second, machine "
+          f"shared); the other thread counted {c1 - c0} times meanwhile")
+    assert dt > 0.02 and c1 - c0 >= 10

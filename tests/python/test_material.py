@@ -46,10 +46,14 @@ def test_change_parameter_validated(table2):
     assert (m2["sfcc.ga"], m2["kt"], m["kt"]) == (1e-6, 0.2, 0.125)
     assert m2.file.endswith("table2.json with changes from Python")
     with pytest.raises(casmf.InputError) as e:
-        m.set("kappa", 0.3)  # lambda0 = 0.22 must exceed kappa
-    assert e.value.key == "kappa"
-    assert "kappa" in str(e.value) and "table2.json with changes from Python" in str(e.value)
-    assert m["kappa"] == 0.02  # unchanged after a refused change
+        m.set("nu", 0.6)
+    assert e.value.key == "nu" and "0.5" in str(e.value)
+    assert str(e.value).startswith(table2.file + " with changes from Python: nu: ")
+    assert m["nu"] == 0.31  # unchanged after a refused change
+    with pytest.raises(casmf.InputError) as e:
+        m.set("kappa", 0.3)  # the rule lambda0 > kappa is reported under lambda0
+    assert e.value.key == "lambda0" and "kappa" in str(e.value)
+    assert m["kappa"] == 0.02
     with pytest.raises(casmf.InputError, match="Mx"):
         m.set("Mx", 1.0)  # unknown key
 

@@ -131,7 +131,7 @@ def test_unexpected_failure_raises_with_the_rows(tmp_path):
 
 
 BAD = [
-    ({"stages": [{"type": "isotropic", "p": -1e5, "increments": 10}]}, None),
+    ({"stages": [{"type": "isotropic", "increments": 10}]}, "p"),
     ({"stages": [{"type": "triaxial_drained", "axial_strain": 0.1}]}, "increments"),
     ({"stages": [{"type": "temperature", "to": -2.0, "increments": 10}]}, "to"),
     ({"initial": {"p": "100 kPa"}}, "p"),

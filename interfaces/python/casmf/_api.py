@@ -342,5 +342,5 @@ def calibrate(config, *, out=None, plots=False, quiet=True, base_dir=None):
         raise
     r = Record(r)
     r["experiments"] = [Record(e) for e in r["experiments"]]
-    r["values"] = dict(zip(r["names"], r["x"].tolist()))
+    r["fitted"] = dict(zip(r["names"], r["x"].tolist()))
     return r
