@@ -209,3 +209,20 @@ def test_batch_releases_the_gil():
     print(f"{len(states)} points in {dt:.3f} s ({len(states) / dt:.0f} per second, machine "
           f"shared); the other thread counted {c1 - c0} times meanwhile")
     assert dt > 0.02 and c1 - c0 >= 10
+
+
+def test_initial_state_defaults_and_missing_values():
+    # Table 1's initial_state: p0 = 0.65 MPa, s0 = 1.2 MPa, e0 = 1.21
+    s = T1.initial_state(p=2e5, q=1e5, T_C=-1.0)
+    si = T1.suction(casmf.ZERO_CELSIUS - 1.0)
+    assert s[6] == 0.65e6 and s[7] == max(1.2e6, si) and s[9] == 1.21
+    np.testing.assert_allclose(s[:6], [-(2e5 - 1e5 / 3)] * 2 + [-(2e5 + 2e5 / 3), 0, 0, 0],
+                               rtol=1e-15)
+    assert 0.0 < s[8] <= 1.0  # R through the stress
+    assert T1.initial_state(p=2e5, OCR=2.0, si=0.0)[6] == pytest.approx(4e5, rel=1e-14)
+    j = T1.to_dict()
+    del j["initial_state"]
+    bare = casmf.Material(j)
+    with pytest.raises(casmf.ParameterError) as e:
+        bare.initial_state(p=2e5, s0=1e6, e=1.0)
+    assert e.value.key == "initial" and "p0" in str(e.value)

@@ -183,8 +183,10 @@ class Material:
         e = e if e is not None else d["e0"]
         for k, v in (("p0", p0), ("s0", s0), ("e", e)):
             if v is None:
-                raise _casmf.ParameterError(
+                err = _casmf.ParameterError(
                     f"initial: {k}: not given here and not in the material's initial_state")
+                err.key = "initial"
+                raise err
         return self._h.initial_state(stress, float(p0), max(float(s0), float(si)), float(e),
                                      float(si))
 
