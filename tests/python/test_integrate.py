@@ -149,8 +149,7 @@ def test_elastic_only_and_options():
     deps = np.array([4e-4, 2e-4, -1.5e-3, 2e-4, 1e-4, 0])
     r = casmf.integrate(T1, s, deps, T_C=0.0, si=0.5e6, elastic_only=True)
     assert r.status == "elastic"
-    # elastic: sigma_{n+1} = sigma_n + C : deps with the step's secant stiffness is linear in
-    # deps only to first order; the tangent maps a small further increment
+    # the tangent of the elastic step maps a small further strain increment (to first order)
     d = 1e-9 * np.array([1, -2, 3, 1, 0, -1])
     r2 = casmf.integrate(T1, s, deps + d, T_C=0.0, si=0.5e6, elastic_only=True)
     np.testing.assert_allclose(r2.stress - r.stress, r.tangent @ d, rtol=1e-5,
@@ -176,6 +175,8 @@ def test_bad_arguments():
         casmf.integrate_batch(T1, np.tile(s, (3, 1)), np.zeros((2, 6)), T_C=0.0)
     with pytest.raises(ValueError, match=r"T_C must be a scalar, shape \(3,\) or \(3, 2\)"):
         casmf.integrate_batch(T1, np.tile(s, (3, 1)), np.zeros((3, 6)), T_C=np.zeros(4))
+    with pytest.raises(ValueError, match=r"stress must have shape \(6,\), got \(2, 3\)"):
+        T1.initial_state(np.zeros((2, 3)))
     # outside the reference surface: the library's ParameterError, key "initial"
     with pytest.raises(casmf.ParameterError) as e:
         T1.initial_state(p=5e6, p0=0.65e6, si=0.0)

@@ -11,7 +11,6 @@
 namespace casmf::python {
 namespace {
 
-using Handle = std::shared_ptr<MaterialHandle>;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 std::string shape_of(const Array& a) {

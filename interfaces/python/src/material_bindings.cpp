@@ -24,11 +24,13 @@ using Handle = std::shared_ptr<MaterialHandle>;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 Vec6 vec6(const Array& a, const char* what) {
-  if (a.ndim() != 1 || a.shape(0) != 6)
-    throw py::value_error(
-        std::string("casmf: ") + what + " must have shape (6,), got " +
-        py::repr(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))
-            .cast<std::string>());
+  if (a.ndim() != 1 || a.shape(0) != 6) {
+    std::string shape = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i)
+      shape += (i ? ", " : "") + std::to_string(a.shape(i));
+    throw py::value_error(std::string("casmf: ") + what + " must have shape (6,), got " + shape +
+                          (a.ndim() == 1 ? ",)" : ")"));
+  }
   Vec6 v;
   for (int i = 0; i < 6; ++i) {
     v[i] = a.at(i);
