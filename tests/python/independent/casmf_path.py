@@ -1,0 +1,283 @@
+"""Stress paths for the independent CASM-F integrator (casmf_rates.py).
+
+The rate form: for the strain rate, the suction rate and the temperature rate, the multipliers
+of the LC (subloading) and SI mechanisms follow from the two consistency conditions
+(d F_R = 0 with the R hardening law; d s0 = d si), for each active set; the active set is the
+one whose multipliers are >= 0 and whose inactive mechanisms would not be violated (the
+Kuhn-Tucker conditions). The stress-controlled components of a stage come from the net-stress
+targets of docs/path-files.md through sigma* = sigma_n - Sr si I; the other components have
+constant strain rates. The path is integrated in stage time t in [0, 1] by the classical
+fourth-order Runge-Kutta method with a fixed number of steps per increment.
+
+State y: sigma* (6), p0*, s0, eps (6), eps_q^mp (accumulated), 15 entries.
+"""
+
+import math
+import os
+
+import numpy as np
+
+from casmf_rates import DELTA, KELVIN, PATM, WEIGHT, Material, invariants, load_json, merge_patch
+
+Q_ZERO = 1e-9  # q/P below this: on the isotropic axis (the Rowe vertex, no deviatoric flow)
+
+
+class Control:
+    """What a stage holds: stress-controlled mask, net-stress line, strain rates, T line."""
+
+    def __init__(self, stress_mask, sn0, sn1, eps_rate, T0, T1):
+        self.S = np.array(stress_mask, dtype=bool)
+        self.E = ~self.S
+        self.Si, self.Ei = np.flatnonzero(self.S), np.flatnonzero(self.E)
+        self.SS, self.SE = np.ix_(self.Si, self.Si), np.ix_(self.Si, self.Ei)
+        self.sn0, self.sn1 = np.asarray(sn0, float), np.asarray(sn1, float)
+        self.eps_rate = np.asarray(eps_rate, float)
+        self.T0, self.T1 = T0, T1
+
+    def T(self, t):
+        return self.T0 + t * (self.T1 - self.T0)
+
+
+def star_target(mat, ctl, t):
+    """sigma*(t) = sigma_n(t) - Sr si I and its rate."""
+    T = ctl.T(t)
+    si = mat.suction(T)
+    sidot = mat.dsuction_dT(T) * (ctl.T1 - ctl.T0)
+    sig = ctl.sn0 + t * (ctl.sn1 - ctl.sn0) - mat.saturation(si) * si * DELTA
+    dsig = (ctl.sn1 - ctl.sn0) - mat.d_srsi_dsi(si) * sidot * DELTA
+    return sig, dsig
+
+
+def _active_sets(lc_candidate, si_candidate):
+    sets = [(True, True), (True, False), (False, True), (False, False)]
+    return [(a, b) for a, b in sets if (lc_candidate or not a) and (si_candidate or not b)]
+
+
+def rates(mat, v0, y, t, ctl, mutant=None):
+    """dy/dt and diagnostics (multipliers, active set) at stage time t."""
+    sig, p0, s0, eps = y[0:6], y[6], y[7], y[8:14]
+    T = ctl.T(t)
+    Tdot = ctl.T1 - ctl.T0
+    si = mat.suction(T)
+    sidot = mat.dsuction_dT(T) * Tdot
+    Sr = mat.saturation(si)
+    v = v0 * math.exp(eps[0] + eps[1] + eps[2])  # v = v0 exp(-eps_v)
+    p, q, s = invariants(sig)
+    De = mat.elastic_matrix(p, v, Sr)
+    R = mat.R_of_stress(p, q, p0, si) if mat.subloading else 1.0
+    F_P, F_q, F_p0, F_si, F_R = mat.yield_gradients(p, q, p0, si, R)
+    P = p + mat.kt * si
+    on_axis = q <= Q_ZERO * P
+    n_dev = np.zeros(6) if on_axis else 1.5 * s / q  # d q / d sigma (tensor components)
+    Fsig = -F_P * DELTA / 3.0 + F_q * n_dev
+    g = De @ (WEIGHT * Fsig)  # F_sigma : De (De symmetric)
+    m_v, m_q = mat.flow(p, q, si)
+    mq_eff = 0.0 if on_axis else m_q  # the vertex with q_tr = 0: no deviatoric plastic strain
+    m = -m_v * DELTA / 3.0 + m_q * n_dev
+    epsT = mat.alpha_T / 3.0 * Tdot * DELTA
+    hp = p0 * v / (mat.lambda0 - mat.kappa)  # d p0* = hp (Sr d eps_v^sp + d eps_v^mp)
+    hs = (s0 + PATM) * v / (mat.lam(si) - mat.kappa_s)  # d s0 = -hs (d eps_v^sp + Sr d eps_v^mp)
+    if mutant == "p0_no_Sr":
+        Sr_h = 1.0
+    else:
+        Sr_h = Sr
+    hR = mat.R0 * (1.0 - R) * (abs(m_v) + mq_eff) if mat.subloading else 0.0
+    A = np.array([[g @ m - F_p0 * hp * m_v - F_R * hR, g @ DELTA / 3.0 + F_p0 * hp * Sr_h],
+                  [-Sr * m_v, 1.0]])
+    c = np.array([-g @ epsT + F_si * sidot, sidot / hs])
+    lc_cand = mat.subloading or R >= 1.0 - 1e-10
+    si_cand = si > 0.0 and si >= s0 * (1.0 - 1e-12)
+    _, dsig_target = star_target(mat, ctl, t)
+    De_m, De_d = De @ m, De @ DELTA / 3.0
+    for lc, sia in _active_sets(lc_cand, si_cand):
+        Lm, l0 = np.zeros((2, 6)), np.zeros(2)
+        if lc and sia:
+            Ai = np.linalg.inv(A)
+            Lm = Ai[:, 0:1] * g[None, :]
+            l0 = Ai @ c
+        elif lc:
+            Lm[0], l0[0] = g / A[0, 0], c[0] / A[0, 0]
+        elif sia:
+            l0[1] = c[1]
+        C = De - De_m[:, None] * Lm[0][None, :] - De_d[:, None] * Lm[1][None, :]
+        sd0 = -De_m * l0[0] - De_d * l0[1] - De @ epsT
+        deps = ctl.eps_rate.copy()
+        S, E = ctl.Si, ctl.Ei
+        if len(S):
+            rhs = dsig_target[S] - sd0[S] - C[ctl.SE] @ deps[E]
+            deps[S] = np.linalg.solve(C[ctl.SS], rhs)
+        lam = Lm @ deps + l0
+        scale = 1e-12 * (1.0 + np.abs(deps).sum())
+        ok = (not lc or lam[0] >= -scale) and (not sia or lam[1] >= -scale)
+        if ok and lc_cand and not lc:  # elastic LC: R must not grow
+            ok = g @ deps + c[0] - A[0, 1] * lam[1] <= scale * (abs(g).sum() + abs(c[0]) + 1)
+        if ok and si_cand and not sia:  # SI off: s0 must not fall behind si
+            ok = c[1] + Sr * m_v * lam[0] <= scale * (abs(c[1]) + 1)
+        if ok:
+            break
+    else:
+        raise RuntimeError("no consistent active set at t = %g" % t)
+    lam = np.maximum(lam, 0.0)
+    dy = np.empty(15)
+    dy[0:6] = C @ deps + sd0
+    dy[6] = hp * (m_v * lam[0] - Sr_h * lam[1])
+    dy[7] = hs * (lam[1] - Sr * m_v * lam[0])
+    if s0 <= 0.0 and dy[7] < 0.0:  # s0 floored at 0 (docs/casmf-model.md, departure 2)
+        dy[7] = 0.0
+    dy[8:14] = deps
+    dy[14] = mq_eff * lam[0]
+    return dy, (lc, sia)
+
+
+def net_from_pq(p, q):
+    return np.array([-(p - q / 3.0), -(p - q / 3.0), -(p + 2.0 * q / 3.0), 0.0, 0.0, 0.0])
+
+
+def initial_state(mat, ini, mat_ini):
+    """docs/path-files.md, `initial`: returns y0, T0, v0."""
+    if "temperature_C" in ini:
+        T = float(ini["temperature_C"]) + KELVIN
+    elif "si" in ini:
+        T = mat.temperature_of_suction(float(ini["si"]))
+    else:
+        T = mat.Tf
+    si = float(ini["si"]) if "si" in ini else mat.suction(T)
+    Sr = mat.saturation(si)
+    q = float(ini.get("q", 0.0))
+    if "p" in ini:
+        sig = net_from_pq(float(ini["p"]), q) - Sr * si * DELTA
+    elif "p_star" in ini:
+        sig = net_from_pq(float(ini["p_star"]), q)
+    else:
+        raise NotImplementedError("initial stress tensors are not implemented here")
+    p = invariants(sig)[0]
+    if "p0" in ini:
+        p0 = float(ini["p0"])
+    elif "OCR" in ini:
+        p0 = float(ini["OCR"]) * p
+    elif "p0" in mat_ini:
+        p0 = float(mat_ini["p0"])
+    else:
+        p0 = float(mat_ini["OCR"]) * p
+    s0 = max(float(ini.get("s0", mat_ini.get("s0", 0.0))), si)
+    e0 = float(ini.get("e0", mat_ini.get("e0")))
+    y = np.zeros(15)
+    y[0:6], y[6], y[7] = sig, p0, s0
+    R = mat.R_of_stress(p, invariants(sig)[1], p0, si) if mat.subloading else 1.0
+    if R > 1.0 + 1e-12:
+        raise ValueError("initial state outside the reference surface (R = %g)" % R)
+    return y, T, 1.0 + e0
+
+
+def stage_control(mat, st, y, T0):
+    """docs/path-files.md, "Stages" (the types used by the independent check)."""
+    si = mat.suction(T0)
+    sn0 = y[0:6] + mat.saturation(si) * si * DELTA
+    if "to_C" in st:
+        T1 = float(st["to_C"]) + KELVIN
+    elif "to_si" in st:
+        T1 = mat.temperature_of_suction(float(st["to_si"]))
+    else:
+        T1 = T0
+    kind, allS, zero = st["type"], [True] * 6, np.zeros(6)
+    if kind == "temperature":
+        return Control(allS, sn0, sn0, zero, T0, T1)
+    if kind == "isotropic":
+        return Control(allS, sn0, -float(st["p"]) * DELTA, zero, T0, T1)
+    if kind == "pq":
+        return Control(allS, sn0, net_from_pq(float(st["p"]), float(st["q"])), zero, T0, T1)
+    ea = float(st["axial_strain"])
+    if kind == "triaxial_drained":
+        mask = [True, True, False, True, True, True]
+        return Control(mask, sn0, sn0, [0, 0, -ea, 0, 0, 0], T0, T1)
+    if kind == "triaxial_undrained":
+        return Control([False] * 6, sn0, sn0, [ea / 2, ea / 2, -ea, 0, 0, 0], T0, T1)
+    raise NotImplementedError("stage type %r not implemented here" % kind)
+
+
+def row(mat, v0, y, T, stage):
+    sig, p0, s0, eps = y[0:6], y[6], y[7], y[8:14]
+    si = mat.suction(T)
+    Sr = mat.saturation(si)
+    p, q, _ = invariants(sig)
+    ev = -(eps[0] + eps[1] + eps[2])
+    R = mat.R_of_stress(p, q, p0, si) if mat.subloading else 1.0
+    return dict(stage=stage, T_C=T - KELVIN, si=si, Sr=Sr, e=v0 * math.exp(-ev) - 1.0,
+                p_star=p, p_net=p - Sr * si, q=q, ev=ev, ea=-eps[2], p0=p0,
+                pc=mat.pc(p0, si), s0=s0, R=R, eq_p=y[14])
+
+
+def _rk4_stage(mat, v0, y, ctl, n_inc, substeps, mutant):
+    """Fixed-step classical RK4, `substeps` steps per increment; the stress-controlled
+    components are reset to their targets after each step (they are known functions of t)."""
+    n = n_inc * substeps
+    h = 1.0 / n
+    out = []
+    for i in range(n):
+        t = i * h
+        k1 = rates(mat, v0, y, t, ctl, mutant)[0]
+        k2 = rates(mat, v0, y + 0.5 * h * k1, t + 0.5 * h, ctl, mutant)[0]
+        k3 = rates(mat, v0, y + 0.5 * h * k2, t + 0.5 * h, ctl, mutant)[0]
+        k4 = rates(mat, v0, y + h * k3, t + h, ctl, mutant)[0]
+        y = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        y[0:6][ctl.S] = star_target(mat, ctl, t + h)[0][ctl.S]
+        y[7] = max(y[7], 0.0)
+        if (i + 1) % substeps == 0:
+            out.append((t + h, y.copy()))
+    return out, 4 * n
+
+
+def _adaptive_stage(mat, v0, y, ctl, n_inc, rtol, mutant):
+    """scipy's RK45 (Dormand-Prince) with error control on a scaled state; output at the
+    increment ends."""
+    from scipy.integrate import solve_ivp
+
+    sscale = max(np.abs(y[0:6]).max(), y[6], 1e5)
+    scale = np.array([sscale] * 6 + [y[6], max(y[7], 1e5)] + [1.0] * 7)
+    atol = rtol * np.array([1.0] * 8 + [1e-2] * 7)
+    calls = [0]
+
+    def fun(t, z):
+        calls[0] += 1
+        return rates(mat, v0, z * scale, t, ctl, mutant)[0] / scale
+
+    t_eval = np.arange(1, n_inc + 1) / n_inc
+    sol = solve_ivp(fun, (0.0, 1.0), y / scale, method="RK45", rtol=rtol, atol=atol,
+                    t_eval=t_eval, first_step=min(1e-3, 1.0 / n_inc))
+    if sol.status != 0:
+        raise RuntimeError("solve_ivp failed: %s" % sol.message)
+    return [(t, sol.y[:, j] * scale) for j, t in enumerate(sol.t)], calls[0]
+
+
+def run_path(path_file, method="adaptive", rtol=1e-8, substeps=4, increments=None,
+             mutant=None, stats=None):
+    """Integrate a path file; returns a list of rows (row 0 and one per increment).
+
+    method "adaptive" (RK45, relative tolerance rtol) or "rk4" (substeps per increment)."""
+    spec = load_json(path_file)
+    mfile = spec["material"]
+    md = load_json(os.path.join(os.path.dirname(path_file), mfile)) if isinstance(mfile, str) \
+        else mfile
+    md = merge_patch(md, spec.get("material_overrides", {}))
+    if mutant == "literal":
+        md = merge_patch(md, {"subloading_form": "literal"})
+    mat = Material(md)
+    y, T, v0 = initial_state(mat, spec["initial"], md.get("initial_state", {}))
+    rows = [row(mat, v0, y, T, 0)]
+    ncalls = 0
+    for k, st in enumerate(spec["stages"]):
+        ctl = stage_control(mat, st, y, T)
+        n_inc = int(increments or st["increments"])
+        if method == "rk4":
+            out, nc = _rk4_stage(mat, v0, y, ctl, n_inc, substeps, mutant)
+        else:
+            out, nc = _adaptive_stage(mat, v0, y, ctl, n_inc, rtol, mutant)
+        ncalls += nc
+        for t, yk in out:
+            rows.append(row(mat, v0, yk, ctl.T(t), k + 1))
+        y = out[-1][1].copy()
+        y[0:6][ctl.S] = star_target(mat, ctl, 1.0)[0][ctl.S]
+        T = ctl.T1
+    if stats is not None:
+        stats["rhs_calls"] = ncalls
+    return rows
