@@ -36,3 +36,21 @@ add_test(NAME install.consumer
                  -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
                  -DWORK=${CMAKE_BINARY_DIR}/install_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
+
+# Independent check: the C++ (casmf path) against a pure-Python integrator written from
+# docs/casmf-model.md alone (docs/independent-check.md). Registered here unless
+# tests/python/CMakeLists.txt exists (it registers every tests/python/test_*.py itself).
+if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  if(Python_EXECUTABLE)
+    set(CASMF_INDEPENDENT_PYTHON ${Python_EXECUTABLE})
+  else()
+    set(CASMF_INDEPENDENT_PYTHON /usr/bin/python3) # Debian's: numpy, scipy, pytest
+  endif()
+  add_test(NAME python.test_independent_integrator
+           COMMAND ${CASMF_INDEPENDENT_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_independent_integrator.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python.test_independent_integrator PROPERTIES
+    ENVIRONMENT "CASMF_BIN=$<TARGET_FILE:casmf_cli>;PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1"
+    TIMEOUT 300)
+endif()

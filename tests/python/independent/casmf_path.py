@@ -53,8 +53,21 @@ def _active_sets(lc_candidate, si_candidate):
     return [(a, b) for a, b in sets if (lc_candidate or not a) and (si_candidate or not b)]
 
 
+# Deliberate mistakes, to show that the comparison's tolerances catch a wrong equation
+# (tests/python/test_independent_integrator.py): each changes one equation of the docs.
+MUTANTS = {
+    "no_Ki": "elasticity without the ice term (1 - Sr) Ki",
+    "lambda0_s0": "lambda0 instead of lambda(si) in the s0 hardening",
+    "patm0": "patm = 0 in the s0 hardening and the SI multiplier",
+    "p0_no_Sr": "Sr dropped from the SI term of the p0* hardening",
+    "R_q_only": "|d eps_v^mp| dropped from the R hardening",
+    "no_thermal": "no thermal strain",
+    "literal": "the printed subloading form ln(P/(R pc + ps)) instead of the apex form",
+}
+
+
 def rates(mat, v0, y, t, ctl, mutant=None):
-    """dy/dt and diagnostics (multipliers, active set) at stage time t."""
+    """dy/dt and the active set (LC, SI) at stage time t; `mutant`: one of MUTANTS or None."""
     sig, p0, s0, eps = y[0:6], y[6], y[7], y[8:14]
     T = ctl.T(t)
     Tdot = ctl.T1 - ctl.T0
@@ -63,7 +76,7 @@ def rates(mat, v0, y, t, ctl, mutant=None):
     Sr = mat.saturation(si)
     v = v0 * math.exp(eps[0] + eps[1] + eps[2])  # v = v0 exp(-eps_v)
     p, q, s = invariants(sig)
-    De = mat.elastic_matrix(p, v, Sr)
+    De = mat.elastic_matrix(p, v, 1.0 if mutant == "no_Ki" else Sr)
     R = mat.R_of_stress(p, q, p0, si) if mat.subloading else 1.0
     F_P, F_q, F_p0, F_si, F_R = mat.yield_gradients(p, q, p0, si, R)
     P = p + mat.kt * si
@@ -74,14 +87,14 @@ def rates(mat, v0, y, t, ctl, mutant=None):
     m_v, m_q = mat.flow(p, q, si)
     mq_eff = 0.0 if on_axis else m_q  # the vertex with q_tr = 0: no deviatoric plastic strain
     m = -m_v * DELTA / 3.0 + m_q * n_dev
-    epsT = mat.alpha_T / 3.0 * Tdot * DELTA
+    epsT = (0.0 if mutant == "no_thermal" else mat.alpha_T / 3.0 * Tdot) * DELTA
     hp = p0 * v / (mat.lambda0 - mat.kappa)  # d p0* = hp (Sr d eps_v^sp + d eps_v^mp)
-    hs = (s0 + PATM) * v / (mat.lam(si) - mat.kappa_s)  # d s0 = -hs (d eps_v^sp + Sr d eps_v^mp)
-    if mutant == "p0_no_Sr":
-        Sr_h = 1.0
-    else:
-        Sr_h = Sr
-    hR = mat.R0 * (1.0 - R) * (abs(m_v) + mq_eff) if mat.subloading else 0.0
+    lam_s = mat.lambda0 if mutant == "lambda0_s0" else mat.lam(si)
+    patm = 0.0 if mutant == "patm0" else PATM
+    hs = (s0 + patm) * v / (lam_s - mat.kappa_s)  # d s0 = -hs (d eps_v^sp + Sr d eps_v^mp)
+    Sr_h = 1.0 if mutant == "p0_no_Sr" else Sr
+    dv_R = 0.0 if mutant == "R_q_only" else abs(m_v)
+    hR = mat.R0 * (1.0 - R) * (dv_R + mq_eff) if mat.subloading else 0.0
     A = np.array([[g @ m - F_p0 * hp * m_v - F_R * hR, g @ DELTA / 3.0 + F_p0 * hp * Sr_h],
                   [-Sr * m_v, 1.0]])
     c = np.array([-g @ epsT + F_si * sidot, sidot / hs])

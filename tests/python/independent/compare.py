@@ -60,3 +60,20 @@ def differences(mine, cpp):
         out[key] = np.abs(column(mine, key) - column(cpp, key)) / np.abs(column(cpp, key)).max()
     return {k: (float(np.max(v)) if not np.isnan(v).any() else float("nan"))
             for k, v in out.items()}
+
+
+def refined_path(path_file, factor, out_file):
+    """A copy of a path file with `factor` times the increments of every stage (material path
+    made absolute), to measure the C++ discretisation error."""
+    from casmf_rates import load_json
+    import json
+
+    spec = load_json(path_file)
+    if isinstance(spec["material"], str):
+        spec["material"] = os.path.join(os.path.dirname(os.path.abspath(path_file)),
+                                        spec["material"])
+    for st in spec["stages"]:
+        st["increments"] = int(st["increments"]) * factor
+    with open(out_file, "w", encoding="utf-8") as f:
+        json.dump(spec, f, indent=1)
+    return out_file
