@@ -16,6 +16,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "ind
 from casmf_path import MUTANTS, run_path  # noqa: E402
 from compare import PATHS, casmf_binary, differences, run_cpp  # noqa: E402
 
+import json  # noqa: E402
+
 # Largest allowed difference per quantity (normalisation in compare.differences). About ten
 # times the largest difference measured over the seven paths, which is itself set by the C++
 # discretisation (it shrinks when the C++ increments are refined; docs/independent-check.md).
@@ -35,11 +37,21 @@ MUTANT_PATHS = {"no_Ki": "undrained_frozen", "lambda0_s0": "drained_frozen",
 
 
 @pytest.fixture(scope="module")
-def cpp_rows(tmp_path_factory):
-    binary = casmf_binary()
-    if binary is None:
+def cpp_out(tmp_path_factory):
+    return tmp_path_factory.mktemp("casmf_path")
+
+
+@pytest.fixture(scope="module")
+def binary():
+    b = casmf_binary()
+    if b is None:
         pytest.skip("no casmf binary: set CASMF_BIN or build build/bin/casmf")
-    out = tmp_path_factory.mktemp("casmf_path")
+    return b
+
+
+@pytest.fixture(scope="module")
+def cpp_rows(binary, cpp_out):
+    out = cpp_out
     cache = {}
 
     def get(name):
@@ -95,3 +107,21 @@ def test_tolerances_catch_a_wrong_equation(mutant, cpp_rows):
                     cpp_rows(name))
     print(_report("%s (%s)" % (name, MUTANTS[mutant]), d))
     assert any(d[k] > TOL[k] for k in TOL), "mutant %s passes: %s" % (mutant, _report(name, d))
+
+
+def test_thaw_failure_suction(binary, cpp_out):
+    """Thaw at q = 0.5 MPa until the stress controls cannot be met: the suction at which the
+    loss of controllability happens. casmf path's is first order in the increment (1.05e-2
+    off at 1000 thaw increments, 2.2e-3 at 4000, 3.0e-4 at 16000, the path's); tolerance 1e-3."""
+    f = os.path.join(PATHS, "thaw_failure.json")
+    out = str(cpp_out / "thaw_failure")
+    run_cpp(binary, f, out)
+    with open(os.path.join(out, "summary.json"), encoding="utf-8") as fh:
+        si_cpp = json.load(fh)["failure"]["suction_Pa"]
+    stats = {}
+    run_path(f, rtol=RTOL, stats=stats)
+    assert stats.get("failure_stage") == 5, stats
+    rel = abs(stats["failure_si"] - si_cpp) / si_cpp
+    print("failure suction: python %.1f Pa, C++ %.1f Pa, relative difference %.2e"
+          % (stats["failure_si"], si_cpp, rel))
+    assert rel <= 1e-3

@@ -22,6 +22,14 @@ from casmf_rates import DELTA, KELVIN, PATM, WEIGHT, Material, invariants, load_
 Q_ZERO = 1e-9  # q/P below this: on the isotropic axis (the Rowe vertex, no deviatoric flow)
 
 
+class LossOfControl(RuntimeError):
+    """The stress controls cannot be met (no consistent active set): the stage has failed."""
+
+    def __init__(self, message, t):
+        super().__init__(message)
+        self.t = t
+
+
 class Control:
     """What a stage holds: stress-controlled mask, net-stress line, strain rates, T line."""
 
@@ -129,7 +137,7 @@ def rates(mat, v0, y, t, ctl, mutant=None):
         if ok:
             break
     else:
-        raise RuntimeError("no consistent active set at t = %g" % t)
+        raise LossOfControl("no consistent active set at t = %g" % t, t)
     lam = np.maximum(lam, 0.0)
     dy = np.empty(15)
     dy[0:6] = C @ deps + sd0
@@ -139,7 +147,12 @@ def rates(mat, v0, y, t, ctl, mutant=None):
         dy[7] = 0.0
     dy[8:14] = deps
     dy[14] = mq_eff * lam[0]
-    return dy, (lc, sia)
+    # det of the tangent restricted to the stress-controlled components over the elastic one
+    # (for a stress-controlled LC step it is H / A11, H the plastic modulus)
+    det_ratio = 1.0
+    if len(ctl.Si):
+        det_ratio = np.linalg.det(C[ctl.SS]) / np.linalg.det(De[ctl.SS])
+    return dy, (lc, sia, det_ratio)
 
 
 def net_from_pq(p, q):
@@ -242,24 +255,42 @@ def _rk4_stage(mat, v0, y, ctl, n_inc, substeps, mutant):
 
 def _adaptive_stage(mat, v0, y, ctl, n_inc, rtol, mutant):
     """scipy's RK45 (Dormand-Prince) with error control on a scaled state; output at the
-    increment ends."""
-    from scipy.integrate import solve_ivp
+    increment ends. Returns (t, y) pairs, the right-hand-side count and the failure time: the
+    last t at which the stress controls could be met with a positive determinant ratio (None
+    when the stage ends normally)."""
+    from scipy.integrate import RK45
 
     sscale = max(np.abs(y[0:6]).max(), y[6], 1e5)
     scale = np.array([sscale] * 6 + [y[6], max(y[7], 1e5)] + [1.0] * 7)
     atol = rtol * np.array([1.0] * 8 + [1e-2] * 7)
-    calls = [0]
+    calls, t_ok = [0], [0.0]
 
     def fun(t, z):
         calls[0] += 1
-        return rates(mat, v0, z * scale, t, ctl, mutant)[0] / scale
+        dy, (_, _, det_ratio) = rates(mat, v0, z * scale, t, ctl, mutant)
+        if det_ratio <= 0.0:
+            raise LossOfControl("determinant ratio %g at t = %g" % (det_ratio, t), t)
+        t_ok[0] = max(t_ok[0], t)
+        return dy / scale
 
     t_eval = np.arange(1, n_inc + 1) / n_inc
-    sol = solve_ivp(fun, (0.0, 1.0), y / scale, method="RK45", rtol=rtol, atol=atol,
-                    t_eval=t_eval, first_step=min(1e-3, 1.0 / n_inc))
-    if sol.status != 0:
-        raise RuntimeError("solve_ivp failed: %s" % sol.message)
-    return [(t, sol.y[:, j] * scale) for j, t in enumerate(sol.t)], calls[0]
+    solver = RK45(fun, 0.0, y / scale, 1.0, rtol=rtol, atol=atol,
+                  first_step=min(1e-3, 1.0 / n_inc))
+    out, j = [], 0
+    while solver.status == "running":
+        try:
+            msg = solver.step()
+        except LossOfControl:
+            return out, calls[0], t_ok[0]
+        if solver.status == "failed":
+            if msg and "too small" in msg:  # steps shrink to nothing at a loss of control
+                return out, calls[0], t_ok[0]
+            raise RuntimeError("RK45 failed: %s" % msg)
+        dense = solver.dense_output()
+        while j < n_inc and t_eval[j] <= solver.t + 1e-14:
+            out.append((t_eval[j], dense(t_eval[j]) * scale))
+            j += 1
+    return out, calls[0], None
 
 
 def run_path(path_file, method="adaptive", rtol=1e-8, substeps=4, increments=None,
@@ -281,13 +312,20 @@ def run_path(path_file, method="adaptive", rtol=1e-8, substeps=4, increments=Non
     for k, st in enumerate(spec["stages"]):
         ctl = stage_control(mat, st, y, T)
         n_inc = int(increments or st["increments"])
+        t_fail = None
         if method == "rk4":
             out, nc = _rk4_stage(mat, v0, y, ctl, n_inc, substeps, mutant)
         else:
-            out, nc = _adaptive_stage(mat, v0, y, ctl, n_inc, rtol, mutant)
+            out, nc, t_fail = _adaptive_stage(mat, v0, y, ctl, n_inc, rtol, mutant)
         ncalls += nc
         for t, yk in out:
             rows.append(row(mat, v0, yk, ctl.T(t), k + 1))
+        if t_fail is not None:
+            if stats is not None:
+                T_f = ctl.T(t_fail)
+                stats.update(rhs_calls=ncalls, failure_stage=k + 1, failure_t=t_fail,
+                             failure_si=mat.suction(T_f), failure_T_C=T_f - KELVIN)
+            return rows
         y = out[-1][1].copy()
         y[0:6][ctl.S] = star_target(mat, ctl, 1.0)[0][ctl.S]
         T = ctl.T1
