@@ -27,7 +27,8 @@ TOL = {"stress": 1e-5, "ev": 2e-5, "e": 4e-5, "p0": 2e-5, "s0": 1e-3, "R": 2e-5,
 RTOL = 1e-8  # the Python integrator's relative tolerance (its error: below 1e-6, measured)
 
 PATH_NAMES = ["iso_freeze", "drained_unfrozen", "drained_frozen", "undrained_unfrozen",
-              "undrained_frozen", "thaw_deviatoric", "thaw_clay"]
+              "undrained_frozen", "thaw_deviatoric", "thaw_clay", "drained_associated",
+              "undrained_reference", "iso_freeze_literal"]
 
 # For each deliberate mistake, a path on which it matters.
 MUTANT_PATHS = {"no_Ki": "undrained_frozen", "lambda0_s0": "drained_frozen",

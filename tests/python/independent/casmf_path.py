@@ -20,6 +20,7 @@ import numpy as np
 from casmf_rates import DELTA, KELVIN, PATM, WEIGHT, Material, invariants, load_json, merge_patch
 
 Q_ZERO = 1e-9  # q/P below this: on the isotropic axis (the Rowe vertex, no deviatoric flow)
+R_ON_SURFACE = 1e-7  # without subloading: on the reference surface when R >= 1 - this
 
 
 class LossOfControl(RuntimeError):
@@ -85,7 +86,8 @@ def rates(mat, v0, y, t, ctl, mutant=None):
     v = v0 * math.exp(eps[0] + eps[1] + eps[2])  # v = v0 exp(-eps_v)
     p, q, s = invariants(sig)
     De = mat.elastic_matrix(p, v, 1.0 if mutant == "no_Ki" else Sr)
-    R = mat.R_of_stress(p, q, p0, si) if mat.subloading else 1.0
+    R_stress = mat.R_of_stress(p, q, p0, si)  # the subloading surface through the stress
+    R = R_stress if mat.subloading else 1.0  # without subloading: the reference surface
     F_P, F_q, F_p0, F_si, F_R = mat.yield_gradients(p, q, p0, si, R)
     P = p + mat.kt * si
     on_axis = q <= Q_ZERO * P
@@ -106,7 +108,7 @@ def rates(mat, v0, y, t, ctl, mutant=None):
     A = np.array([[g @ m - F_p0 * hp * m_v - F_R * hR, g @ DELTA / 3.0 + F_p0 * hp * Sr_h],
                   [-Sr * m_v, 1.0]])
     c = np.array([-g @ epsT + F_si * sidot, sidot / hs])
-    lc_cand = mat.subloading or R >= 1.0 - 1e-10
+    lc_cand = mat.subloading or R_stress >= 1.0 - R_ON_SURFACE
     si_cand = si > 0.0 and si >= s0 * (1.0 - 1e-12)
     _, dsig_target = star_target(mat, ctl, t)
     De_m, De_d = De @ m, De @ DELTA / 3.0
@@ -227,7 +229,7 @@ def row(mat, v0, y, T, stage):
     Sr = mat.saturation(si)
     p, q, _ = invariants(sig)
     ev = -(eps[0] + eps[1] + eps[2])
-    R = mat.R_of_stress(p, q, p0, si) if mat.subloading else 1.0
+    R = mat.R_of_stress(p, q, p0, si)  # reported through the stress, also without subloading
     return dict(stage=stage, T_C=T - KELVIN, si=si, Sr=Sr, e=v0 * math.exp(-ev) - 1.0,
                 p_star=p, p_net=p - Sr * si, q=q, ev=ev, ea=-eps[2], p0=p0,
                 pc=mat.pc(p0, si), s0=s0, R=R, eq_p=y[14])
