@@ -28,7 +28,7 @@ RTOL = 1e-8  # the Python integrator's relative tolerance (its error: below 1e-6
 
 PATH_NAMES = ["iso_freeze", "drained_unfrozen", "drained_frozen", "undrained_unfrozen",
               "undrained_frozen", "thaw_deviatoric", "thaw_clay", "drained_associated",
-              "undrained_reference", "iso_freeze_literal"]
+              "undrained_reference", "iso_freeze_literal", "oedometric_unfrozen"]
 
 # For each deliberate mistake, a path on which it matters.
 MUTANT_PATHS = {"no_Ki": "undrained_frozen", "lambda0_s0": "drained_frozen",

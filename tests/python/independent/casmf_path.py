@@ -75,42 +75,9 @@ MUTANTS = {
 }
 
 
-def rates(mat, v0, y, t, ctl, mutant=None):
-    """dy/dt and the active set (LC, SI) at stage time t; `mutant`: one of MUTANTS or None."""
-    sig, p0, s0, eps = y[0:6], y[6], y[7], y[8:14]
-    T = ctl.T(t)
-    Tdot = ctl.T1 - ctl.T0
-    si = mat.suction(T)
-    sidot = mat.dsuction_dT(T) * Tdot
-    Sr = mat.saturation(si)
-    v = v0 * math.exp(eps[0] + eps[1] + eps[2])  # v = v0 exp(-eps_v)
-    p, q, s = invariants(sig)
-    De = mat.elastic_matrix(p, v, 1.0 if mutant == "no_Ki" else Sr)
-    R_stress = mat.R_of_stress(p, q, p0, si)  # the subloading surface through the stress
-    R = R_stress if mat.subloading else 1.0  # without subloading: the reference surface
-    F_P, F_q, F_p0, F_si, F_R = mat.yield_gradients(p, q, p0, si, R)
-    P = p + mat.kt * si
-    on_axis = q <= Q_ZERO * P
-    n_dev = np.zeros(6) if on_axis else 1.5 * s / q  # d q / d sigma (tensor components)
-    Fsig = -F_P * DELTA / 3.0 + F_q * n_dev
-    g = De @ (WEIGHT * Fsig)  # F_sigma : De (De symmetric)
-    m_v, m_q = mat.flow(p, q, si)
-    mq_eff = 0.0 if on_axis else m_q  # the vertex with q_tr = 0: no deviatoric plastic strain
-    m = -m_v * DELTA / 3.0 + m_q * n_dev
-    epsT = (0.0 if mutant == "no_thermal" else mat.alpha_T / 3.0 * Tdot) * DELTA
-    hp = p0 * v / (mat.lambda0 - mat.kappa)  # d p0* = hp (Sr d eps_v^sp + d eps_v^mp)
-    lam_s = mat.lambda0 if mutant == "lambda0_s0" else mat.lam(si)
-    patm = 0.0 if mutant == "patm0" else PATM
-    hs = (s0 + patm) * v / (lam_s - mat.kappa_s)  # d s0 = -hs (d eps_v^sp + Sr d eps_v^mp)
-    Sr_h = 1.0 if mutant == "p0_no_Sr" else Sr
-    dv_R = 0.0 if mutant == "R_q_only" else abs(m_v)
-    hR = mat.R0 * (1.0 - R) * (dv_R + mq_eff) if mat.subloading else 0.0
-    A = np.array([[g @ m - F_p0 * hp * m_v - F_R * hR, g @ DELTA / 3.0 + F_p0 * hp * Sr_h],
-                  [-Sr * m_v, 1.0]])
-    c = np.array([-g @ epsT + F_si * sidot, sidot / hs])
-    lc_cand = mat.subloading or R_stress >= 1.0 - R_ON_SURFACE
-    si_cand = si > 0.0 and si >= s0 * (1.0 - 1e-12)
-    _, dsig_target = star_target(mat, ctl, t)
+def _solve_active_set(A, c, g, De, m, sd_extra, ctl, dsig_target, lc_cand, si_cand, Sr, m_v):
+    """The first active set (LC, SI) satisfying the Kuhn-Tucker conditions, with the strain
+    rate of the stress-controlled components; None when there is none."""
     De_m, De_d = De @ m, De @ DELTA / 3.0
     for lc, sia in _active_sets(lc_cand, si_cand):
         Lm, l0 = np.zeros((2, 6)), np.zeros(2)
@@ -123,24 +90,83 @@ def rates(mat, v0, y, t, ctl, mutant=None):
         elif sia:
             l0[1] = c[1]
         C = De - De_m[:, None] * Lm[0][None, :] - De_d[:, None] * Lm[1][None, :]
-        sd0 = -De_m * l0[0] - De_d * l0[1] - De @ epsT
+        sd0 = -De_m * l0[0] - De_d * l0[1] + sd_extra
         deps = ctl.eps_rate.copy()
         S, E = ctl.Si, ctl.Ei
         if len(S):
             rhs = dsig_target[S] - sd0[S] - C[ctl.SE] @ deps[E]
             deps[S] = np.linalg.solve(C[ctl.SS], rhs)
         lam = Lm @ deps + l0
-        scale = 1e-12 * (1.0 + np.abs(deps).sum())
-        ok = (not lc or lam[0] >= -scale) and (not sia or lam[1] >= -scale)
+        tiny = 1e-12 * (1.0 + np.abs(deps).sum())
+        ok = (not lc or lam[0] >= -tiny) and (not sia or lam[1] >= -tiny)
         if ok and lc_cand and not lc:  # elastic LC: R must not grow
-            ok = g @ deps + c[0] - A[0, 1] * lam[1] <= scale * (abs(g).sum() + abs(c[0]) + 1)
+            ok = g @ deps + c[0] - A[0, 1] * lam[1] <= tiny * (abs(g).sum() + abs(c[0]) + 1)
         if ok and si_cand and not sia:  # SI off: s0 must not fall behind si
-            ok = c[1] + Sr * m_v * lam[0] <= scale * (abs(c[1]) + 1)
+            ok = c[1] + Sr * m_v * lam[0] <= tiny * (abs(c[1]) + 1)
         if ok:
+            return lc, sia, C, sd0, deps, np.maximum(lam, 0.0)
+    return None
+
+
+def rates(mat, v0, y, t, ctl, mutant=None):
+    """dy/dt and (LC, SI, det ratio) at stage time t; `mutant`: one of MUTANTS or None."""
+    sig, p0, s0, eps = y[0:6], y[6], y[7], y[8:14]
+    T, Tdot = ctl.T(t), ctl.T1 - ctl.T0
+    si = mat.suction(T)
+    sidot = mat.dsuction_dT(T) * Tdot
+    Sr = mat.saturation(si)
+    v = v0 * math.exp(eps[0] + eps[1] + eps[2])  # v = v0 exp(-eps_v)
+    p, q, s = invariants(sig)
+    De = mat.elastic_matrix(p, v, 1.0 if mutant == "no_Ki" else Sr)
+    R_stress = mat.R_of_stress(p, q, p0, si)  # the subloading surface through the stress
+    R = R_stress if mat.subloading else 1.0  # without subloading: the reference surface
+    F_P, F_q, F_p0, F_si, F_R = mat.yield_gradients(p, q, p0, si, R)
+    m_v, m_q = mat.flow(p, q, si)
+    epsT = (0.0 if mutant == "no_thermal" else mat.alpha_T / 3.0 * Tdot) * DELTA
+    hp = p0 * v / (mat.lambda0 - mat.kappa)  # d p0* = hp (Sr d eps_v^sp + d eps_v^mp)
+    lam_s = mat.lambda0 if mutant == "lambda0_s0" else mat.lam(si)
+    patm = 0.0 if mutant == "patm0" else PATM
+    hs = (s0 + patm) * v / (lam_s - mat.kappa_s)  # d s0 = -hs (d eps_v^sp + Sr d eps_v^mp)
+    Sr_h = 1.0 if mutant == "p0_no_Sr" else Sr
+    dv_R = 0.0 if mutant == "R_q_only" else abs(m_v)
+    hR0 = mat.R0 * (1.0 - R) if mat.subloading else 0.0
+    lc_cand = mat.subloading or R_stress >= 1.0 - R_ON_SURFACE
+    si_cand = si > 0.0 and si >= s0 * (1.0 - 1e-12)
+    dsig_target = star_target(mat, ctl, t)[1]
+    # the Rowe vertex (docs/casmf-model.md, departure 1): on the isotropic axis under a
+    # prescribed deviatoric strain rate e_dot, either q stays 0 with d eps^mp_dev = e_dot
+    # ("corner", valid when dlambda >= |e_dot|_q), or q leaves the axis along e_dot.
+    on_axis = q <= Q_ZERO * (p + mat.kt * si)
+    e_dot = ctl.eps_rate + ctl.eps_rate[0:3].sum() * (-DELTA / 3.0)
+    eq_dot = math.sqrt(2.0 / 3.0 * float(np.sum(WEIGHT * e_dot * e_dot)))
+    corner = (on_axis and mat.flow_rule == "rowe" and not len(ctl.Si) and eq_dot > 0.0)
+    for mode in (("corner", "leave") if corner else ("regular",)):
+        if mode == "regular":
+            n_dev = np.zeros(6) if on_axis else 1.5 * s / q  # d q / d sigma
+        else:
+            n_dev = np.zeros(6) if mode == "corner" else e_dot / eq_dot
+        mq_eff = 0.0 if (on_axis and mode != "leave") else m_q
+        Fsig = -F_P * DELTA / 3.0 + F_q * n_dev
+        g = De @ (WEIGHT * Fsig)  # F_sigma : De (De symmetric)
+        m = -m_v * DELTA / 3.0 + m_q * n_dev
+        A = np.array([[g @ m - F_p0 * hp * m_v - F_R * hR0 * (dv_R + mq_eff),
+                       g @ DELTA / 3.0 + F_p0 * hp * Sr_h], [-Sr * m_v, 1.0]])
+        c = np.array([-g @ epsT + F_si * sidot, sidot / hs])
+        sd_extra = -De @ epsT
+        eqp_known = 0.0
+        if mode == "corner":
+            c[0] += F_R * hR0 * eq_dot
+            sd_extra = sd_extra - De @ e_dot
+            eqp_known = eq_dot
+        sol = _solve_active_set(A, c, g, De, m, sd_extra, ctl, dsig_target, lc_cand, si_cand,
+                                Sr, m_v)
+        if sol is not None and mode == "corner" and not (sol[0] and sol[5][0] >= eq_dot):
+            sol = None  # the corner needs dlambda m_q >= eq_dot (m_q = 1)
+        if sol is not None:
             break
     else:
         raise LossOfControl("no consistent active set at t = %g" % t, t)
-    lam = np.maximum(lam, 0.0)
+    lc, sia, C, sd0, deps, lam = sol
     dy = np.empty(15)
     dy[0:6] = C @ deps + sd0
     dy[6] = hp * (m_v * lam[0] - Sr_h * lam[1])
@@ -148,7 +174,7 @@ def rates(mat, v0, y, t, ctl, mutant=None):
     if s0 <= 0.0 and dy[7] < 0.0:  # s0 floored at 0 (docs/casmf-model.md, departure 2)
         dy[7] = 0.0
     dy[8:14] = deps
-    dy[14] = mq_eff * lam[0]
+    dy[14] = eqp_known if mode == "corner" else mq_eff * lam[0]
     # det of the tangent restricted to the stress-controlled components over the elastic one
     # (for a stress-controlled LC step it is H / A11, H the plastic modulus)
     det_ratio = 1.0
@@ -218,6 +244,8 @@ def stage_control(mat, st, y, T0):
     if kind == "triaxial_drained":
         mask = [True, True, False, True, True, True]
         return Control(mask, sn0, sn0, [0, 0, -ea, 0, 0, 0], T0, T1)
+    if kind == "oedometric":  # lateral and shear strains zero, axial strain increment
+        return Control([False] * 6, sn0, sn0, [0, 0, -ea, 0, 0, 0], T0, T1)
     if kind == "triaxial_undrained":
         return Control([False] * 6, sn0, sn0, [ea / 2, ea / 2, -ea, 0, 0, 0], T0, T1)
     raise NotImplementedError("stage type %r not implemented here" % kind)
