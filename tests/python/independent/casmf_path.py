@@ -286,40 +286,43 @@ def _rk4_stage(mat, v0, y, ctl, n_inc, substeps, mutant):
 def _adaptive_stage(mat, v0, y, ctl, n_inc, rtol, mutant):
     """scipy's RK45 (Dormand-Prince) with error control on a scaled state; output at the
     increment ends. Returns (t, y) pairs, the right-hand-side count and the failure time: the
-    last t at which the stress controls could be met with a positive determinant ratio (None
-    when the stage ends normally)."""
+    last accepted t before the stress controls cannot be met with a positive determinant ratio
+    (None when the stage ends normally)."""
     from scipy.integrate import RK45
 
     sscale = max(np.abs(y[0:6]).max(), y[6], 1e5)
     scale = np.array([sscale] * 6 + [y[6], max(y[7], 1e5)] + [1.0] * 7)
     atol = rtol * np.array([1.0] * 8 + [1e-2] * 7)
-    calls, t_ok = [0], [0.0]
+    calls = [0]
 
     def fun(t, z):
         calls[0] += 1
         dy, (_, _, det_ratio) = rates(mat, v0, z * scale, t, ctl, mutant)
         if det_ratio <= 0.0:
             raise LossOfControl("determinant ratio %g at t = %g" % (det_ratio, t), t)
-        t_ok[0] = max(t_ok[0], t)
         return dy / scale
 
     t_eval = np.arange(1, n_inc + 1) / n_inc
-    solver = RK45(fun, 0.0, y / scale, 1.0, rtol=rtol, atol=atol,
-                  first_step=min(1e-3, 1.0 / n_inc))
-    out, j = [], 0
-    while solver.status == "running":
+    out, j, t, z, h = [], 0, 0.0, y / scale, min(1e-3, 1.0 / n_inc)
+    while t < 1.0:
+        # a trial state of a long step may fall where the controls cannot be met: restart from
+        # the last accepted state with a quarter of the step; the stage has failed when the
+        # step needed falls below 1e-10 of the stage
+        solver = RK45(fun, t, z, 1.0, rtol=rtol, atol=atol, first_step=min(h, 1.0 - t))
         try:
-            msg = solver.step()
+            while solver.status == "running":
+                msg = solver.step()
+                if solver.status == "failed":
+                    raise LossOfControl("RK45: %s" % msg, solver.t)
+                dense = solver.dense_output()
+                while j < n_inc and t_eval[j] <= solver.t + 1e-14:
+                    out.append((t_eval[j], dense(t_eval[j]) * scale))
+                    j += 1
+                t, z, h = solver.t, solver.y, solver.step_size
         except LossOfControl:
-            return out, calls[0], t_ok[0]
-        if solver.status == "failed":
-            if msg and "too small" in msg:  # steps shrink to nothing at a loss of control
-                return out, calls[0], t_ok[0]
-            raise RuntimeError("RK45 failed: %s" % msg)
-        dense = solver.dense_output()
-        while j < n_inc and t_eval[j] <= solver.t + 1e-14:
-            out.append((t_eval[j], dense(t_eval[j]) * scale))
-            j += 1
+            h = 0.25 * min(h, solver.step_size or h)
+            if h < 1e-10:
+                return out, calls[0], t
     return out, calls[0], None
 
 
