@@ -20,7 +20,9 @@ def fmt(d):
 def main():
     binary, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
-    names = sys.argv[3:] or sorted(f[:-5] for f in os.listdir(PATHS) if f.endswith(".json"))
+    # thaw_failure ends in a loss of controllability: compared by its failure suction (test)
+    names = sys.argv[3:] or sorted(f[:-5] for f in os.listdir(PATHS)
+                                   if f.endswith(".json") and f != "thaw_failure.json")
     print("| path | compared | stress | ev | e | p0 | s0 | R | eq_p |")
     print("|---|---|---|---|---|---|---|---|---|")
     for n in names:
