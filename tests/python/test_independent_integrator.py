@@ -28,13 +28,14 @@ RTOL = 1e-8  # the Python integrator's relative tolerance (its error: below 1e-6
 
 PATH_NAMES = ["iso_freeze", "drained_unfrozen", "drained_frozen", "undrained_unfrozen",
               "undrained_frozen", "thaw_deviatoric", "thaw_clay", "drained_associated",
-              "undrained_reference", "iso_freeze_literal", "oedometric_unfrozen"]
+              "undrained_reference", "iso_freeze_literal", "oedometric_unfrozen",
+              "simple_shear_s1", "simple_shear_s3"]
 
 # For each deliberate mistake, a path on which it matters.
 MUTANT_PATHS = {"no_Ki": "undrained_frozen", "lambda0_s0": "drained_frozen",
                 "patm0": "drained_unfrozen", "p0_no_Sr": "iso_freeze",
                 "R_q_only": "undrained_unfrozen", "no_thermal": "thaw_clay",
-                "literal": "thaw_deviatoric"}
+                "literal": "thaw_deviatoric", "voigt_weight": "simple_shear_s1"}
 
 
 @pytest.fixture(scope="module")

@@ -19,6 +19,7 @@ import numpy as np
 
 from casmf_rates import DELTA, KELVIN, PATM, WEIGHT, Material, invariants, load_json, merge_patch
 
+COMPONENTS = ("xx", "yy", "zz", "xy", "yz", "zx")
 Q_ZERO = 1e-9  # q/P below this: on the isotropic axis (the Rowe vertex, no deviatoric flow)
 R_ON_SURFACE = 1e-7  # without subloading: on the reference surface when R >= 1 - this
 
@@ -72,6 +73,7 @@ MUTANTS = {
     "R_q_only": "|d eps_v^mp| dropped from the R hardening",
     "no_thermal": "no thermal strain",
     "literal": "the printed subloading form ln(P/(R pc + ps)) instead of the apex form",
+    "voigt_weight": "F_sigma : De contracted without the factor 2 on the shear components",
 }
 
 
@@ -147,7 +149,7 @@ def rates(mat, v0, y, t, ctl, mutant=None):
             n_dev = np.zeros(6) if mode == "corner" else e_dot / eq_dot
         mq_eff = 0.0 if (on_axis and mode != "leave") else m_q
         Fsig = -F_P * DELTA / 3.0 + F_q * n_dev
-        g = De @ (WEIGHT * Fsig)  # F_sigma : De (De symmetric)
+        g = De @ ((1.0 if mutant == "voigt_weight" else WEIGHT) * Fsig)  # F_sigma : De
         m = -m_v * DELTA / 3.0 + m_q * n_dev
         A = np.array([[g @ m - F_p0 * hp * m_v - F_R * hR0 * (dv_R + mq_eff),
                        g @ DELTA / 3.0 + F_p0 * hp * Sr_h], [-Sr * m_v, 1.0]])
@@ -240,6 +242,9 @@ def stage_control(mat, st, y, T0):
         return Control(allS, sn0, -float(st["p"]) * DELTA, zero, T0, T1)
     if kind == "pq":
         return Control(allS, sn0, net_from_pq(float(st["p"]), float(st["q"])), zero, T0, T1)
+    if kind == "simple_shear":  # eps_zx grows by gamma/2, every other strain held
+        gamma = float(st["shear_strain"])
+        return Control([False] * 6, sn0, sn0, [0, 0, 0, 0, 0, gamma / 2.0], T0, T1)
     ea = float(st["axial_strain"])
     if kind == "triaxial_drained":
         mask = [True, True, False, True, True, True]
@@ -260,7 +265,8 @@ def row(mat, v0, y, T, stage):
     R = mat.R_of_stress(p, q, p0, si)  # reported through the stress, also without subloading
     return dict(stage=stage, T_C=T - KELVIN, si=si, Sr=Sr, e=v0 * math.exp(-ev) - 1.0,
                 p_star=p, p_net=p - Sr * si, q=q, ev=ev, ea=-eps[2], p0=p0,
-                pc=mat.pc(p0, si), s0=s0, R=R, eq_p=y[14])
+                pc=mat.pc(p0, si), s0=s0, R=R, eq_p=y[14],
+                **{"sig_star_" + c: sig[i] for i, c in enumerate(COMPONENTS)})
 
 
 def _rk4_stage(mat, v0, y, ctl, n_inc, substeps, mutant):

@@ -45,14 +45,18 @@ def column(rows, key):
 def differences(mine, cpp):
     """Largest normalised differences over the path (NaN propagates: a NaN never passes).
 
-    stress: |d p*|, |d q| over the largest |p*|, |q| of the C++ path; ev, e, R, eq_p: absolute;
-    p0, s0: over the largest value of the C++ path."""
+    stress: |d p*|, |d q| and |d sigma*_ij| over the largest |p*|, |q| of the C++ path;
+    ev, e, R, eq_p: absolute; p0, s0: over the largest value of the C++ path."""
     if len(mine) != len(cpp):
         raise ValueError("row counts differ: %d (python) and %d (C++)" % (len(mine), len(cpp)))
     sscale = max(np.abs(column(cpp, "p_star")).max(), np.abs(column(cpp, "q")).max())
     out = {}
     ds = np.maximum(np.abs(column(mine, "p_star") - column(cpp, "p_star")),
-                    np.abs(column(mine, "q") - column(cpp, "q"))) / sscale
+                    np.abs(column(mine, "q") - column(cpp, "q")))
+    for comp in ("xx", "yy", "zz", "xy", "yz", "zx"):  # and every component of sigma*
+        key = "sig_star_" + comp
+        ds = np.maximum(ds, np.abs(column(mine, key) - column(cpp, key)))
+    ds = ds / sscale
     out["stress"] = ds
     for key in ("ev", "e", "R", "eq_p"):
         out[key] = np.abs(column(mine, key) - column(cpp, key))
