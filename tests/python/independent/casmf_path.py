@@ -6,8 +6,9 @@ of the LC (subloading) and SI mechanisms follow from the two consistency conditi
 one whose multipliers are >= 0 and whose inactive mechanisms would not be violated (the
 Kuhn-Tucker conditions). The stress-controlled components of a stage come from the net-stress
 targets of docs/path-files.md through sigma* = sigma_n - Sr si I; the other components have
-constant strain rates. The path is integrated in stage time t in [0, 1] by the classical
-fourth-order Runge-Kutta method with a fixed number of steps per increment.
+constant strain rates. The path is integrated in stage time t in [0, 1] by scipy's RK45
+with error control (default) or by the classical fourth-order Runge-Kutta method with a fixed
+number of steps per increment. docs/independent-check.md states the equations as integrated.
 
 State y: sigma* (6), p0*, s0, eps (6), eps_q^mp (accumulated), 15 entries.
 """
