@@ -5,6 +5,7 @@ What, how and the measured numbers: docs/independent-check.md. The C++ binary co
 CASMF_BIN (ctest sets it) or build/bin/casmf.
 """
 
+import json
 import math
 import os
 import sys
@@ -16,11 +17,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "ind
 from casmf_path import MUTANTS, run_path  # noqa: E402
 from compare import PATHS, casmf_binary, differences, run_cpp  # noqa: E402
 
-import json  # noqa: E402
-
-# Largest allowed difference per quantity (normalisation in compare.differences). About ten
-# times the largest difference measured over the seven paths, which is itself set by the C++
-# discretisation (it shrinks when the C++ increments are refined; docs/independent-check.md).
+# Largest allowed difference per quantity (normalisation in compare.differences). Four to ten
+# times the largest difference measured over the paths, which is mostly the C++ discretisation
+# (it shrinks when the C++ is refined; docs/independent-check.md).
 # s0 is looser: libcasmf's path driver keeps s0 from the half steps (first order), measured up
 # to 3.5e-4 and closing with refinement.
 TOL = {"stress": 1e-5, "ev": 2e-5, "e": 4e-5, "p0": 2e-5, "s0": 1e-3, "R": 2e-5, "eq_p": 1e-5}
@@ -29,7 +28,7 @@ RTOL = 1e-8  # the Python integrator's relative tolerance (its error: below 1e-6
 PATH_NAMES = ["iso_freeze", "drained_unfrozen", "drained_frozen", "undrained_unfrozen",
               "undrained_frozen", "thaw_deviatoric", "thaw_clay", "drained_associated",
               "undrained_reference", "iso_freeze_literal", "oedometric_unfrozen",
-              "simple_shear_s1", "simple_shear_s3"]
+              "simple_shear_s1", "simple_shear_s3", "drained_frozen_si"]
 
 # For each deliberate mistake, a path on which it matters.
 MUTANT_PATHS = {"no_Ki": "undrained_frozen", "lambda0_s0": "drained_frozen",
