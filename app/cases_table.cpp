@@ -2,58 +2,160 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <filesystem>
-#include <sstream>
+#include <map>
 
+#include "case_report.hpp"
+#include "casmf/io/json_reader.hpp"
 #include "casmf/io/output.hpp"
 
+#ifndef CASMF_APP_SCRIPTS_DIR
+#define CASMF_APP_SCRIPTS_DIR "app/scripts"
+#endif
+
 namespace casmf::cli {
+namespace {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char b[32];
+  const long t = std::lround(s);
+  std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  return b;
+}
+
+// Expected wall time of a case (s) for the ETA: the previous run's in this folder when it ran
+// in the same mode, else what it took on the development machine (2 cores, 1 thread, shared).
+std::map<std::string, double> expected_seconds(const fs::path& dir, const std::string& command,
+                                               bool quick) {
+  std::map<std::string, double> e =
+      quick ? std::map<std::string, double>{{"library_demo", 1},  {"paths", 5},
+                                            {"calibration", 25},  {"sph_heat", 20},
+                                            {"sph_mechanics", 5}, {"sph_coupled", 15},
+                                            {"sph_slopes", 25}}
+            : std::map<std::string, double>{{"library_demo", 1},   {"paths", 25},
+                                            {"calibration", 120},  {"sph_heat", 120},
+                                            {"sph_mechanics", 30}, {"sph_coupled", 200},
+                                            {"sph_slopes", 30}};
+  try {
+    const fs::path prev = dir / "summary.json";
+    if (!fs::exists(prev)) return e;
+    const nlohmann::json j = read_json_file(prev.string());
+    if (j.value("command", "") != command || j.value("quick", !quick) != quick) return e;
+    for (const auto& s : j.at("sections")) e[s.at("name")] = s.at("seconds").get<double>();
+  } catch (const std::exception&) {
+  }
+  return e;
+}
+
+// Runs one case; a case that throws gives one FAIL row with the message.
+std::vector<CaseRow> run_one(const Case& c, const std::string& dir, bool quick) {
+  try {
+    return c.run(dir, quick);
+  } catch (const std::exception& e) {
+    CaseRow r;
+    r.name = c.name + ": the case stopped";
+    r.error = NAN;
+    r.tolerance = NAN;
+    r.pass = false;
+    r.note = e.what();
+    return {r};
+  }
+}
+
+// Draws the figures a quick run skips and those only the report shows (app/scripts).
+void draw_missing_figures(const std::string& dir) {
+  const std::string py = "/usr/bin/python3";
+  const std::string script = std::string(CASMF_APP_SCRIPTS_DIR) + "/report_figures.py";
+  if (!fs::exists(py) || !fs::exists(script)) {
+    std::fprintf(stderr, "note: %s or %s is missing; the report has the runs' figures only\n",
+                 py.c_str(), script.c_str());
+    return;
+  }
+  const std::string cmd = py + " '" + script + "' '" + dir + "' > /dev/null";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "note: report_figures.py failed; some figures are missing\n");
+}
+
+void print_table(const Report& rep) {
+  std::printf("%-62s %5s %11s %10s %9s  %s\n", "case", "", "error", "tolerance", "time (s)",
+              "note");
+  for (const ReportRow& x : rep.rows) {
+    const CaseRow& r = x.row;
+    std::printf("%-62s %5s %11s %10s %9s  %s\n", r.name.c_str(), status_name(x.status),
+                fmt_number(r.error).c_str(),
+                x.status == RowStatus::info ? "" : fmt_number(r.tolerance).c_str(),
+                std::isnan(r.seconds) ? "" : fmt_number(r.seconds).c_str(), r.note.c_str());
+  }
+}
+}  // namespace
 
 int run_cases(const std::string& command, std::vector<Case> cases, const std::string& out_dir,
               bool quick, const std::string& csv_name, const std::vector<std::string>& argv,
               const std::string& only) {
   std::stable_sort(cases.begin(), cases.end(),
                    [](const Case& a, const Case& b) { return a.order < b.order; });
+  if (!only.empty())
+    cases.erase(
+        std::remove_if(cases.begin(), cases.end(),
+                       [&](const Case& c) { return c.name.find(only) == std::string::npos; }),
+        cases.end());
+  if (cases.empty()) throw UsageError(command + ": no case matches --only " + only);
+  const fs::path dir(out_dir);
+  const auto expect = expected_seconds(dir, command, quick);
   make_output_dir(out_dir);
   Provenance prov(command, argv);
-  std::vector<CaseRow> rows;
-  for (const Case& c : cases) {
-    if (!only.empty() && c.name.find(only) == std::string::npos) continue;
-    std::fprintf(stderr, "[%s] %s ...\n", command.c_str(), c.name.c_str());
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<CaseRow> r = c.run((std::filesystem::path(out_dir) / c.name).string(), quick);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (auto& row : r) {
-      if (row.seconds == 0.0) row.seconds = dt / double(r.size());
-      rows.push_back(row);
+  Report rep;
+  rep.command = command;
+  rep.quick = quick;
+  const auto t_start = Clock::now();
+  double expected_left = 0.0;
+  for (const Case& c : cases) expected_left += expect.count(c.name) ? expect.at(c.name) : 30.0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t_start).count();
+    std::fprintf(stderr, "[%s] case %zu of %zu: %s; elapsed %s, ETA %s\n", command.c_str(), k + 1,
+                 cases.size(), c.name.c_str(), clock_text(elapsed).c_str(),
+                 clock_text(expected_left).c_str());
+    const auto t0 = Clock::now();
+    const std::vector<CaseRow> r = run_one(c, (dir / c.name).string(), quick);
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    expected_left -= expect.count(c.name) ? expect.at(c.name) : 30.0;
+    expected_left = std::max(expected_left, 0.0);
+    rep.sections.push_back({c.name, dt});
+    std::fprintf(stderr, "[%s] case %zu of %zu: %s done in %.1f s\n", command.c_str(), k + 1,
+                 cases.size(), c.name.c_str(), dt);
+    for (CaseRow row : r) {
+      if (!(row.seconds > 0.0)) row.seconds = NAN;  // computed from the run of the row above
+      rep.rows.push_back({c.name, row, classify(row)});
     }
   }
-  std::ostringstream csv, md;
-  csv << "case,error,tolerance,seconds,pass,note\n";
-  md << "# casmf " << command << (quick ? " --quick" : "") << "\n\n"
-     << "| case | error | tolerance | time (s) | pass | note |\n|---|---|---|---|---|---|\n";
-  std::printf("%-46s %12s %12s %10s %5s  %s\n", "case", "error", "tolerance", "time (s)", "pass",
-              "note");
-  bool all = true;
-  for (const CaseRow& r : rows) {
-    all = all && r.pass;
-    std::printf("%-46s %12.3e %12.3e %10.3f %5s  %s\n", r.name.c_str(), r.error, r.tolerance,
-                r.seconds, r.pass ? "yes" : "NO", r.note.c_str());
-    csv << r.name << "," << r.error << "," << r.tolerance << "," << r.seconds << ","
-        << (r.pass ? "yes" : "no") << ",\"" << r.note << "\"\n";
-    md << "| " << r.name << " | " << r.error << " | " << r.tolerance << " | " << r.seconds << " | "
-       << (r.pass ? "yes" : "**no**") << " | " << r.note << " |\n";
-  }
-  const auto dir = std::filesystem::path(out_dir);
-  write_file_atomic((dir / csv_name).string(), csv.str());
-  write_file_atomic((dir / "report.md").string(), md.str());
-  nlohmann::json summary = {
-      {"rows", rows.size()}, {"all_pass", all}, {"provenance", prov.finish()}};
+  rep.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  draw_missing_figures(out_dir);
+  write_file_atomic((dir / csv_name).string(), report_csv(rep));
+  write_file_atomic((dir / "report.md").string(), report_markdown(rep, out_dir));
+  write_file_atomic((dir / "report.html").string(), report_html(rep, out_dir));
+  const Counts n = count(rep.rows);
+  nlohmann::json sections = nlohmann::json::array();
+  for (const SectionTime& s : rep.sections)
+    sections.push_back({{"name", s.section}, {"seconds", s.seconds}});
+  nlohmann::json summary = {{"command", command},      {"quick", quick},
+                            {"rows", rep.rows.size()}, {"pass", n.pass},
+                            {"fail", n.fail},          {"info", n.info},
+                            {"all_pass", n.fail == 0}, {"seconds", rep.total_seconds},
+                            {"sections", sections},    {"provenance", prov.finish()}};
   write_file_atomic((dir / "summary.json").string(), summary.dump(2) + "\n");
-  std::printf("\n%s: %zu rows, %s; table in %s\n", command.c_str(), rows.size(),
-              all ? "all pass" : "SOME FAIL", (dir / csv_name).string().c_str());
-  return all ? 0 : 1;
+  print_table(rep);
+  std::printf("\n%s: %zu rows: %d pass, %d FAIL, %d info; %.1f s; %s; report in %s\n",
+              command.c_str(), rep.rows.size(), n.pass, n.fail, n.info, rep.total_seconds,
+              n.fail ? "SOME FAIL" : "every check passes", (dir / "report.html").string().c_str());
+  return n.fail ? 1 : 0;
 }
 
 }  // namespace casmf::cli

@@ -19,6 +19,38 @@ foreach(room libcasmf driver calibration sph)
   endif()
 endforeach()
 
+# The report of `casmf reproduce` / `casmf verify` (app/case_report.hpp), and one real run of
+# it read back with Python's csv module.
+add_executable(test_app app/test_case_report.cpp)
+target_link_libraries(test_app PRIVATE GTest::gtest_main casmf_report)
+set_target_properties(test_app PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(test_app DISCOVERY_TIMEOUT 120 TEST_PREFIX "app.")
+add_test(NAME app.reproduce_library_demo_reads_back
+         COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:casmf_cli> -DONLY=library_demo
+                 -DDIR=${CMAKE_BINARY_DIR}/test_out/reproduce_library_demo
+                 -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/app
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_report_check.cmake)
+
+# Every shipped scene: `casmf sph --check` (loads it, builds the model, measures a few steps);
+# the short ones also run to their end (a run-away or a missed end exits non-zero). The long
+# scenes (slopes, consolidation columns, simple shear) only --check: `casmf reproduce` and the
+# docs run them.
+set(CASMF_SHORT_SCENES conduction_lambda1 conduction_exp4T advection_diffusion_pe028
+    advection_diffusion_pe05 advection_diffusion_pe12 advection_diffusion_pe200
+    advection_diffusion_pe200_unstabilised neumann_freezing freezing_column slope_tiny)
+file(GLOB CASMF_SHIPPED_SCENES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/scenes/*.json)
+foreach(scene_file ${CASMF_SHIPPED_SCENES})
+  get_filename_component(scene ${scene_file} NAME_WE)
+  add_test(NAME scenes.check.${scene}
+           COMMAND casmf_cli sph ${scene_file} --check --threads 1
+                   --out ${CMAKE_BINARY_DIR}/test_out/scenes_check/${scene})
+endforeach()
+foreach(scene ${CASMF_SHORT_SCENES})
+  add_test(NAME scenes.run.${scene}
+           COMMAND casmf_cli sph ${CMAKE_SOURCE_DIR}/data/scenes/${scene}.json --threads 1
+                   --out ${CMAKE_BINARY_DIR}/test_out/scenes_run/${scene})
+endforeach()
+
 # The command line: help, unknown commands and options.
 add_test(NAME cli.help COMMAND casmf_cli --help)
 add_test(NAME cli.unknown_command COMMAND casmf_cli frobnicate)

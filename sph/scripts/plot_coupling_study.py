@@ -12,6 +12,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot_probes import read_probes  # noqa: E402
+
 
 def main(d):
     rows = list(csv.DictReader(open(os.path.join(d, "study.csv"))))
@@ -20,13 +23,13 @@ def main(d):
         run = os.path.join(d, r["dir"])
         s = json.load(open(os.path.join(run, "summary.json")))
         probe = s["coupled"].get("failure", {}).get("probe")
-        pr = list(csv.DictReader(open(os.path.join(run, "probes.csv"))))
-        if not pr:
-            continue
+        pr = read_probes(os.path.join(run, "probes.csv"))
         if probe is None:
-            probe = [c for c in pr[0] if c.endswith(".ux_m")][0][:-5]
-        t = [float(p["time"]) / 3600.0 for p in pr]
-        u = [math.hypot(float(p[probe + ".ux_m"]), float(p[probe + ".uy_m"])) for p in pr]
+            probe = next((n for n, p in pr.items() if "ux_m" in p), None)
+        if probe not in pr:
+            continue
+        t = [x / 3600.0 for x in pr[probe]["t_s"]]
+        u = [math.hypot(x, y) for x, y in zip(pr[probe]["ux_m"], pr[probe]["uy_m"])]
         ax[0].plot(t, u, label="%s (dt_h_max %s s, N_m %s)" % (r["variant"], r["dt_h_max_s"],
                                                                 r["mechanical_steps"]))
     ax[0].set_xlabel("t (h)")

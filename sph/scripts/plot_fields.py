@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """Field snapshots of a coupled SPH run (the manner of the paper's Figs. 22-26).
 
-plot_fields.py RUN_DIR [--fields T_C,eq_p,pl_Pa,p_star_Pa] [--max 6]
-Reads particles.pvd and its VTU files (real particles only: kind 0) and writes fields.png: one
-row per field, one column per output time (at most --max, spread over the run), particles
-drawn as squares of the lattice spacing, coloured on one scale per field."""
+plot_fields.py RUN_DIR [--fields T_C,eq_p,pl_Pa,p_star_Pa] [--max 4] [--width 11]
+Reads particles.pvd and its VTU files (real particles only: kind 0) and writes one figure per
+field, fields_<field>.png: one panel per output time (at most --max, spread over the run), the
+panels stacked for a domain wider than tall (side by side otherwise), each --width inches along
+the domain's long side so that a shear band a few particles wide is visible; particles are drawn
+as squares of the lattice spacing, on one colour scale for all times."""
 import os
 import re
 import sys
@@ -16,8 +18,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 LABELS = {"T_C": "T (degC)", "eq_p": "equivalent plastic strain", "pl_Pa": "pl (kPa)",
-          "p_star_Pa": "p* (kPa)", "uy_m": "uy (m)", "ux_m": "ux (m)", "Si": "Si", "pi_Pa": "pi (kPa)"}
-SCALE = {"pl_Pa": 1e-3, "p_star_Pa": 1e-3, "pi_Pa": 1e-3}
+          "p_star_Pa": "p* (kPa)", "uy_m": "uy (m)", "ux_m": "ux (m)", "Si": "Si",
+          "pi_Pa": "pi (kPa)", "q_Pa": "q (kPa)"}
+SCALE = {"pl_Pa": 1e-3, "p_star_Pa": 1e-3, "pi_Pa": 1e-3, "q_Pa": 1e-3}
 
 
 def read_vtu(path):
@@ -30,46 +33,82 @@ def read_vtu(path):
     return d, p
 
 
-def main(argv):
-    d = argv[0]
-    fields = ["T_C", "eq_p", "pl_Pa", "p_star_Pa"]
-    nmax = 6
+def options(argv):
+    o = {"fields": ["T_C", "eq_p", "pl_Pa", "p_star_Pa"], "max": 4, "width": 11.0}
     for k, a in enumerate(argv):
         if a == "--fields":
-            fields = argv[k + 1].split(",")
+            o["fields"] = argv[k + 1].split(",")
         if a == "--max":
-            nmax = int(argv[k + 1])
+            o["max"] = int(argv[k + 1])
+        if a == "--width":
+            o["width"] = float(argv[k + 1])
+    return o
+
+
+def lattice_spacing(p):
+    """The smallest distinct coordinate step of the first snapshot (the fill lattice)."""
+    steps = []
+    for c in (0, 1):
+        u = np.unique(np.round(p[:, c], 9))
+        if len(u) > 1:
+            steps.append(np.min(np.diff(u)))
+    return min(steps) if steps else 1.0
+
+
+def one_field(d, f, snaps, dx, width):
+    real = [s[1]["kind"] == 0 for s in snaps]
+    pts = np.vstack([s[2][r, :2] for s, r in zip(snaps, real)])
+    lo_x, lo_y = pts.min(axis=0) - dx
+    hi_x, hi_y = pts.max(axis=0) + dx
+    W, H = hi_x - lo_x, hi_y - lo_y
+    n = len(snaps)
+    stacked = W >= H
+    pw = width if stacked else max(width * W / H, 1.2)  # panel size (in)
+    ph = max(width * H / W, 1.2) if stacked else width
+    rows, cols = (n, 1) if stacked else (1, n)
+    fig, ax = plt.subplots(rows, cols, figsize=(cols * pw + 1.6, rows * (ph + 0.45)),
+                           squeeze=False)
+    axes = ax[:, 0] if stacked else ax[0]
+    sc = SCALE.get(f, 1.0)
+    vals = [s[1][f][r] * sc for s, r in zip(snaps, real)]
+    lo = min(v.min() for v in vals)
+    hi = max(v.max() for v in vals)
+    if hi <= lo:
+        hi = lo + 1e-12
+    side_pt = dx * pw * 72.0 / W  # the lattice spacing in points
+    im = None
+    for a, (t, data, p), r, v in zip(axes, snaps, real, vals):
+        im = a.scatter(p[r, 0], p[r, 1], c=v, s=side_pt ** 2, marker="s", linewidths=0,
+                       vmin=lo, vmax=hi, cmap="coolwarm" if f == "T_C" else "viridis")
+        a.set_xlim(lo_x, hi_x)
+        a.set_ylim(lo_y, hi_y)
+        a.set_aspect("equal")
+        a.tick_params(labelsize=7)
+        a.set_title("t = %.3g h" % (t / 3600.0) if t > 7200 else "t = %.3g s" % t, fontsize=9)
+    fig.colorbar(im, ax=list(axes), label=LABELS.get(f, f), shrink=0.9)
+    fig.suptitle("%s: %s" % (os.path.basename(os.path.normpath(d)), LABELS.get(f, f)))
+    tmp = os.path.join(d, ".fields_%s.tmp.png" % f)
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, os.path.join(d, "fields_%s.png" % f))
+
+
+def main(argv):
+    d = argv[0]
+    o = options(argv[1:])
     pvd = open(os.path.join(d, "particles.pvd")).read()
     sets = [(float(t), f) for t, f in re.findall(r'timestep="([^"]+)" part="0" file="([^"]+)"', pvd)]
-    if len(sets) > nmax:
-        idx = np.linspace(0, len(sets) - 1, nmax).round().astype(int)
+    if not sets:
+        return
+    if len(sets) > o["max"]:
+        idx = np.linspace(0, len(sets) - 1, o["max"]).round().astype(int)
         sets = [sets[i] for i in idx]
     snaps = [(t, *read_vtu(os.path.join(d, f))) for t, f in sets]
-    fields = [f for f in fields if f in snaps[0][1]]
-    fig, ax = plt.subplots(len(fields), len(snaps), figsize=(3.2 * len(snaps), 2.6 * len(fields)),
-                           squeeze=False)
-    for r, f in enumerate(fields):
-        sc = SCALE.get(f, 1.0)
-        vals = [s[1][f][s[1]["kind"] == 0] * sc for s in snaps]
-        lo = min(v.min() for v in vals)
-        hi = max(v.max() for v in vals)
-        if hi <= lo:
-            hi = lo + 1e-12
-        for c, (t, data, p) in enumerate(snaps):
-            real = data["kind"] == 0
-            a = ax[r][c]
-            im = a.scatter(p[real, 0], p[real, 1], c=data[f][real] * sc, s=2, marker="s",
-                           vmin=lo, vmax=hi, cmap="viridis" if f != "T_C" else "coolwarm")
-            a.set_aspect("equal")
-            a.set_xticks([])
-            a.set_yticks([])
-            if r == 0:
-                a.set_title("t = %.3g h" % (t / 3600.0) if t > 7200 else "t = %.3g s" % t,
-                            fontsize=9)
-        fig.colorbar(im, ax=list(ax[r]), label=LABELS.get(f, f), shrink=0.9)
-    tmp = os.path.join(d, ".fields.tmp.png")
-    fig.savefig(tmp, dpi=100)
-    os.replace(tmp, os.path.join(d, "fields.png"))
+    first = snaps[0]
+    dx = lattice_spacing(first[2][first[1]["kind"] == 0])
+    for f in o["fields"]:
+        if f in first[1]:
+            one_field(d, f, snaps, dx, o["width"])
 
 
 if __name__ == "__main__":

@@ -7,6 +7,15 @@
 #include "outputs.hpp"
 
 namespace casmf::sph {
+namespace {
+// a probe name as one CSV field (RFC 4180: quoted when it holds a comma, quote or line break)
+std::string csv_name(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+}  // namespace
 
 OutputWriter::OutputWriter(Model& m, std::string dir) : m_(m), dir_(std::move(dir)) {
   fields_ = {"T_C"};
@@ -27,9 +36,9 @@ OutputWriter::OutputWriter(Model& m, std::string dir) : m_(m), dir_(std::move(di
   profiles_ << "profile,time,x,y";
   for (const auto& f : fields_) profiles_ << "," << f;
   profiles_ << "\n";
-  probes_ << "time";
-  for (const ProbeSpec& p : m.scene.probes)
-    for (const auto& f : fields_) probes_ << "," << p.name << "." << f;
+  // long form, one line per probe and time (docs/sph-scenes.md, "Output files")
+  probes_ << "t_s,probe";
+  for (const auto& f : fields_) probes_ << "," << f;
   probes_ << "\n";
   // particle-following probes take the nearest real particle at the start
   const auto& P = m.P();
@@ -107,18 +116,15 @@ void OutputWriter::profiles(double t) {
 void OutputWriter::probes(double t) {
   if (m_.scene.probes.empty()) return;
   const auto v = field_values();
-  const auto& P = m_.P();
-  probes_ << t;
   for (std::size_t k = 0; k < m_.scene.probes.size(); ++k) {
     const ProbeSpec& p = m_.scene.probes[k];
-    for (const auto& fv : v) {
-      const double val =
-          p.follow_particle ? fv[probe_particle_[k]] : interpolate(m_, fv, p.at[0], p.at[1]);
-      probes_ << "," << val;
-    }
+    probes_ << t << "," << csv_name(p.name);
+    for (const auto& fv : v)
+      probes_ << ","
+              << (p.follow_particle ? fv[probe_particle_[k]]
+                                    : interpolate(m_, fv, p.at[0], p.at[1]));
+    probes_ << "\n";
   }
-  (void)P;
-  probes_ << "\n";
   rewrite("probes.csv", probes_.str());
 }
 
