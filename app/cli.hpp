@@ -52,7 +52,10 @@ struct BenchRegistrar {
 };
 
 // One case of `casmf reproduce` / `casmf verify`: runs into out_dir and returns rows for the
-// summary table; pass = false makes the command exit 1.
+// summary table; pass = false makes the command exit 1. A row with a tolerance > 0 is a check
+// (it passes only with a finite error); one without (0 or NaN) is information. seconds: the
+// wall time of the run behind the row; 0 on rows computed from the run of the row before
+// (docs/reproduce-report.md).
 struct CaseRow {
   std::string name;
   double error = 0.0, tolerance = 0.0, seconds = 0.0;
