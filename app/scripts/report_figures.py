@@ -7,6 +7,7 @@ paths' and calibrations' figures of a --quick run, the SPH temperature profiles,
 shear comparison, and one figure per field of the runs that wrote particles.pvd. One Python
 process for all of them; a figure that fails is reported on stderr and the rest are drawn."""
 import glob
+import json
 import os
 import sys
 import traceback
@@ -25,6 +26,15 @@ def has(d, name):
     return os.path.exists(os.path.join(d, name))
 
 
+def coupled(d):
+    """A coupled SPH run (its summary has a "coupled" block): the runs with field figures."""
+    try:
+        with open(os.path.join(d, "summary.json")) as f:
+            return "coupled" in json.load(f)
+    except (OSError, ValueError):
+        return False
+
+
 def jobs(out):
     import plot_calibration
     import plot_fields
@@ -40,7 +50,8 @@ def jobs(out):
             yield d, plot_simple_shear.main, d
         if has(d, "profiles.csv") and not has(d, "profiles.png"):
             yield d, plot_profiles.main, d
-        if has(d, "particles.pvd") and not glob.glob(os.path.join(d, "fields_*.png")):
+        if (has(d, "particles.pvd") and coupled(d)
+                and not glob.glob(os.path.join(d, "fields_*.png"))):
             yield d, plot_fields.main, [d]
 
 

@@ -55,8 +55,16 @@ def lattice_spacing(p):
     return min(steps) if steps else 1.0
 
 
+def real_of(data, n):
+    """Real particles: kind 0 (coupled runs), mode 0 (mechanical runs), else all."""
+    for key in ("kind", "mode"):
+        if key in data:
+            return data[key] == 0
+    return np.ones(n, bool)
+
+
 def one_field(d, f, snaps, dx, width):
-    real = [s[1]["kind"] == 0 for s in snaps]
+    real = [real_of(s[1], len(s[2])) for s in snaps]
     pts = np.vstack([s[2][r, :2] for s, r in zip(snaps, real)])
     lo_x, lo_y = pts.min(axis=0) - dx
     hi_x, hi_y = pts.max(axis=0) + dx
@@ -66,8 +74,8 @@ def one_field(d, f, snaps, dx, width):
     pw = width if stacked else max(width * W / H, 1.2)  # panel size (in)
     ph = max(width * H / W, 1.2) if stacked else width
     rows, cols = (n, 1) if stacked else (1, n)
-    fig, ax = plt.subplots(rows, cols, figsize=(cols * pw + 1.6, rows * (ph + 0.45)),
-                           squeeze=False)
+    fig, ax = plt.subplots(rows, cols, figsize=(cols * pw + 1.6, rows * (ph + 0.45) + 0.5),
+                           squeeze=False, layout="constrained")
     axes = ax[:, 0] if stacked else ax[0]
     sc = SCALE.get(f, 1.0)
     vals = [s[1][f][r] * sc for s, r in zip(snaps, real)]
@@ -105,7 +113,7 @@ def main(argv):
         sets = [sets[i] for i in idx]
     snaps = [(t, *read_vtu(os.path.join(d, f))) for t, f in sets]
     first = snaps[0]
-    dx = lattice_spacing(first[2][first[1]["kind"] == 0])
+    dx = lattice_spacing(first[2][real_of(first[1], len(first[2]))])
     for f in o["fields"]:
         if f in first[1]:
             one_field(d, f, snaps, dx, o["width"])
