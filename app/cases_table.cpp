@@ -31,18 +31,20 @@ std::string clock_text(double s) {
 }
 
 // Expected wall time of a case (s) for the ETA: the previous run's in this folder when it ran
-// in the same mode, else what it took on the development machine (2 cores, 1 thread, shared).
+// in the same mode, else estimates from the development machine.
 std::map<std::string, double> expected_seconds(const fs::path& dir, const std::string& command,
                                                bool quick) {
+  // quick: one thread, CPU seconds of a run on the shared machine (110 s in all); full: the 9
+  // minutes of a full run, split like the quick one's
   std::map<std::string, double> e =
-      quick ? std::map<std::string, double>{{"library_demo", 1},  {"paths", 5},
-                                            {"calibration", 25},  {"sph_heat", 20},
-                                            {"sph_mechanics", 5}, {"sph_coupled", 15},
-                                            {"sph_slopes", 25}}
-            : std::map<std::string, double>{{"library_demo", 1},   {"paths", 25},
-                                            {"calibration", 120},  {"sph_heat", 120},
-                                            {"sph_mechanics", 30}, {"sph_coupled", 200},
-                                            {"sph_slopes", 30}};
+      quick
+          ? std::map<std::string, double>{{"library_demo", 0.1}, {"paths", 1},
+                                          {"calibration", 4},    {"sph_heat", 11},
+                                          {"sph_mechanics", 3},  {"sph_coupled", 63},
+                                          {"sph_slopes", 29}}
+          : std::map<std::string, double>{
+                {"library_demo", 1},   {"paths", 10},        {"calibration", 60}, {"sph_heat", 60},
+                {"sph_mechanics", 30}, {"sph_coupled", 300}, {"sph_slopes", 80}};
   try {
     const fs::path prev = dir / "summary.json";
     if (!fs::exists(prev)) return e;

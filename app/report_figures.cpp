@@ -65,16 +65,21 @@ std::string errors_text(const std::string& section, const std::string& run,
       ++more;
       continue;
     }
-    std::string what = r.row.name;
-    const std::size_t p = what.find(run);
-    what = what.substr(p + run.size());
-    while (!what.empty() && (what[0] == ' ' || what[0] == ':')) what.erase(0, 1);
-    if (what.empty()) what = "value";
-    s += (n ? "; " : "") + what + " " + fmt_number(r.row.error);
+    std::size_t from = r.row.name.find(run) + run.size();
+    while (from < r.row.name.size() && (r.row.name[from] == ' ' || r.row.name[from] == ':')) ++from;
+    const std::string what = r.row.name.substr(from);
+    const bool bare = what.empty() && r.status == RowStatus::info && r.row.error == 0.0;
+    if (n) s.append("; ");
+    s.append(what.empty() ? std::string("the run") : what);
+    if (!bare) s.append(" ").append(fmt_number(r.row.error));
     if (r.status != RowStatus::info)
-      s += " (tolerance " + fmt_number(r.row.tolerance) + ", " + status_name(r.status) + ")";
+      s.append(" (tolerance ")
+          .append(fmt_number(r.row.tolerance))
+          .append(", ")
+          .append(status_name(r.status))
+          .append(")");
     else
-      s += " (info)";
+      s.append(" (info)");
     ++n;
   }
   if (more) s += "; and " + std::to_string(more) + " more rows in the table";

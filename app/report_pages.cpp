@@ -43,6 +43,16 @@ std::string md_cell(std::string s) {
   return s;
 }
 
+// a caption as Markdown text: * and _ (p*, file names) are not emphasis
+std::string md_text(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '*' || c == '_') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
 std::string html(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -83,9 +93,9 @@ std::string report_markdown(const Report& r, const std::string& dir) {
     }
     const std::vector<Figure> figs = section_figures(dir, st.section, r.rows);
     for (const Figure& f : figs)
-      o << "\n![" << md_cell(f.path) << "](" << f.path << ")\n\n*" << f.caption << "*\n";
-    if (figs.empty())
-      o << "\nNo figures in this section" << (r.quick ? " (quick run)" : "") << ".\n";
+      o << "\n![" << md_cell(f.path) << "](" << f.path << ")\n\n**Figure.** " << md_text(f.caption)
+        << "\n";
+    if (figs.empty()) o << "\nNo figures in this section.\n";
   }
   return o.str();
 }
@@ -120,8 +130,7 @@ std::string report_html(const Report& r, const std::string& dir) {
     for (const Figure& f : figs)
       o << "<figure><img src=\"" << html(f.path) << "\" alt=\"" << html(f.path) << "\"><figcaption>"
         << html(f.caption) << "</figcaption></figure>\n";
-    if (figs.empty())
-      o << "<p>No figures in this section" << (r.quick ? " (quick run)" : "") << ".</p>\n";
+    if (figs.empty()) o << "<p>No figures in this section.</p>\n";
   }
   o << "</body>\n</html>\n";
   return o.str();

@@ -28,7 +28,7 @@ def main(d, name):
             assert tol == "", r
         if secs:
             assert float(secs) > 0, r
-        assert case in md, case
+        assert case.replace("|", "\\|") in md, case
         assert case.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;") in html, case
     print("%s: %d rows read back" % (name, len(rows) - 1))
 
