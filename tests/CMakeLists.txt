@@ -30,6 +30,9 @@ add_test(NAME app.reproduce_library_demo_reads_back
                  -DDIR=${CMAKE_BINARY_DIR}/test_out/reproduce_library_demo
                  -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/app
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/app/run_report_check.cmake)
+add_test(NAME app.read_probes_every_form
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/check_read_probes.py
+                 ${CMAKE_SOURCE_DIR}/sph/scripts)
 
 # Every shipped scene: `casmf sph --check` (loads it, builds the model, measures a few steps);
 # the short ones also run to their end (a run-away or a missed end exits non-zero). The long
