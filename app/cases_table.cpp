@@ -34,8 +34,8 @@ std::string clock_text(double s) {
 // in the same mode, else estimates from the development machine.
 std::map<std::string, double> expected_seconds(const fs::path& dir, const std::string& command,
                                                bool quick) {
-  // quick: one thread, CPU seconds of a run on the shared machine (110 s in all); full: the 9
-  // minutes of a full run, split like the quick one's
+  // one thread, the runs of 18 Dec 2026 on the shared machine scaled to their CPU time (quick
+  // 110 s, full 520 s in all)
   std::map<std::string, double> e =
       quick
           ? std::map<std::string, double>{{"library_demo", 0.1}, {"paths", 1},
@@ -43,8 +43,8 @@ std::map<std::string, double> expected_seconds(const fs::path& dir, const std::s
                                           {"sph_mechanics", 3},  {"sph_coupled", 63},
                                           {"sph_slopes", 29}}
           : std::map<std::string, double>{
-                {"library_demo", 1},   {"paths", 10},        {"calibration", 60}, {"sph_heat", 60},
-                {"sph_mechanics", 30}, {"sph_coupled", 300}, {"sph_slopes", 80}};
+                {"library_demo", 0.3}, {"paths", 14},        {"calibration", 29}, {"sph_heat", 23},
+                {"sph_mechanics", 14}, {"sph_coupled", 294}, {"sph_slopes", 144}};
   try {
     const fs::path prev = dir / "summary.json";
     if (!fs::exists(prev)) return e;
