@@ -1,5 +1,7 @@
 #include "casmf/parameters.hpp"
 
+#include "casmf/model/yield.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -22,7 +24,7 @@ double CasmfParams::ln_rc() const {
 }
 
 double CasmfParams::lambda_of(double si) const {
-  return lambda0 * ((1.0 - r) * std::exp(-beta * si) + r);
+  return lambda_si(si, *this);
 }
 
 void CasmfParams::validate() const {

@@ -1,216 +1,51 @@
 // Implicit (backward-Euler) return mapping of CASM-F on the reduced isotropic system, and its
-// consistent tangent by implicit differentiation of the same residual.
+// consistent tangent by implicit differentiation of the same residual (docs/casmf-model.md).
 //
-// Unknowns X = (p*/pref, q/pref, dlambda_m, dlambda_s). The deviatoric direction is that of the
-// trial deviator s_n + 2 G de, G the step's secant shear modulus, so that the strain enters the
-// residual only through z = (de_v, s_n:de, de:de, si). Residuals:
-//   r0 = (p - p_el(p_n, de_v - de_v^mp - de_v^sp)) / pref            elasticity, volumetric
-//   r1 = (q - (q_tr(G) - 3 G de_q^mp)) / pref                         elasticity, deviatoric
-//   r2 = F_R(p, q, pc(p0*_{n+1}, si), ps, R_{n+1})      or dlambda_m   LC consistency (if active)
-//   r3 = (s0_{n+1} - si) / (si + patm)                  or dlambda_s   SI consistency (if active)
-// Derivatives come from dual numbers, so the Jacobian and the tangent are exact for this
-// residual. The tangent: dX/dz = -J^-1 dr/dz, then sigma* = -p I + (q / q_tr) s_tr is
-// differentiated through z(eps).
+// The residual, its unknowns X = (p*/pref, q/pref, dlambda_m, dlambda_s) and the strain
+// measures z = (de_v, s_n:de, de:de, si) are in residual.hpp. The deviatoric direction is that of
+// the trial deviator s_n + 2 G de, G the step's secant shear modulus. The Jacobian dr/dX and
+// dr/dz come from the chain rule in residual.hpp (checked against dual numbers in the tests), so
+// they are exact for this residual. The tangent: dX/dz = -J^-1 dr/dz, then
+// sigma* = -p I + (q / q_tr) s_tr is differentiated through z(eps).
 #include <algorithm>
 #include <cmath>
 
-#include "casmf/dual.hpp"
 #include "casmf/integrate.hpp"
-#include "casmf/model/elasticity.hpp"
-#include "casmf/model/flow.hpp"
-#include "casmf/model/hardening.hpp"
-#include "casmf/model/yield.hpp"
+#include "residual.hpp"
 
 namespace casmf {
 
 namespace {
 
-using D4 = Dual<4>;
+using detail::Ctx;
+using detail::linearise;
+using detail::Linearised;
 using Mat4 = Eigen::Matrix<double, 4, 4>;
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 
-struct Ctx {
-  const CasmfParams* P;
-  double pn, ss;           // p*_n and s_n:s_n
-  double z[4];             // de_v, s_n:de, de:de, si
-  double v, p0n, s0n, Rn;  // start-of-step specific volume and internal variables
-  double pref;             // stress scale of the residual
-  // Functions of the end-of-step suction only, evaluated once per step with their derivatives.
-  double Sr, dSr, lam, dlam;
-  // Constants of the step: ln rc and ln(p0*_n / Pr) (pc is evaluated from the latter, so that
-  // p0*_{n+1} itself is needed only once, at the converged point).
-  double ln_rc, ln_p0n, shear;  // shear: G / K
-  bool lc = false, si = false;  // active mechanisms
-  bool corner = false;          // Rowe corner at q = 0: the stress returns to the p axis
-};
-
-// The residual and its intermediate quantities, all carrying d/dX or d/dz. p0*_{n+1} and, when
-// the SI mechanism is inactive, s0_{n+1} are not part of the residual: see p0_value, s0_value.
-template <class S>
-struct Eval {
-  S r[4];
-  S p, q, G, qtr, s0, R, dev_mp, deq_mp, dev_sp, pc;
-};
-
-// expm1 with its derivative, exp = 1 + expm1, from the same call.
-inline double expm1_d(double x) {
-  return std::expm1(x);
-}
-template <int N>
-inline Dual<N> expm1_d(const Dual<N>& x) {
-  const double e = std::expm1(x.v);
-  return Dual<N>::chain(e, 1.0 + e, x);
-}
-
-// elastic_step (model/elasticity.hpp) with the saturation of its own type (a constant in the
-// Newton evaluations, so its derivative arithmetic is skipped) and one transcendental call on the
-// usual branch: p = p_n + (p_n + c) expm1(a eps), K_sec = (p_n + c) a expm1(a eps) / (a eps).
-template <class S, class SR>
-ElasticStep<S> elastic_step_mixed(double pn, const S& eps, const SR& Sr, double v,
-                                  const CasmfParams& P) {
-  using std::exp;
-  using std::log;
-  const double a = v / P.kappa;
-  const double pm = P.p_min;
-  const SR ki = (1.0 - Sr) * P.Ki;
-  const SR c = ki / a;
-  const SR Kmin = a * pm + ki;
-  auto secant = [&](const S& p) -> S {
-    return std::abs(value(eps)) > 1e-13 ? S((p - pn) / eps) : S(Kmin);
-  };
-  if (pn >= pm) {
-    const S x = a * eps;
-    const S em1 = expm1_d(x);
-    const SR pnc = pn + c;
-    const S p = pnc * em1 + pn;
-    if (value(p) >= pm) {
-      const S ratio = std::abs(value(x)) < 1e-4
-                          ? S(1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))))
-                          : S(em1 / x);
-      return {p, pnc * a * ratio};
-    }
-    const SR eps1 = log((pm + c) / (pn + c)) / a;  // strain at which p reaches p_min
-    const S p2 = pm + Kmin * (eps - eps1);
-    return {p2, secant(p2)};
-  }
-  const S p = pn + Kmin * eps;
-  if (value(p) <= pm) return {p, S(Kmin)};
-  const SR eps1 = (pm - pn) / Kmin;
-  const S p2 = (pm + c) * exp(a * (eps - eps1)) - c;
-  return {p2, secant(p2)};
-}
-
-// The residual. X and z each either carry derivatives (Dual<4>) or are constants (double): the
-// Newton iterations differentiate with respect to X, the tangent with respect to z.
-// With both constant (S = double) it gives the values alone.
-template <class S, class SX, class SZ>
-void evaluate(const Ctx& c, const SX* X, const SZ* z, Eval<S>& e) {
-  using std::exp;
-  const CasmfParams& P = *c.P;
-  const SZ& dev = z[0];
-  const SZ& b = z[1];
-  const SZ& cc = z[2];
-  const SZ& si = z[3];
-  const SZ Sr = chain(c.Sr, c.dSr, si);
-  const SZ lam = chain(c.lam, c.dlam, si);
-  const SZ ps = P.kt * si;
-
-  const SX p = X[0] * c.pref;
-  const SX q = X[1] * c.pref;
-  e.p = p;
-  e.q = q;
-  const SX& dl = X[2];
-  const SX& dls = X[3];
-  const S Pt = p + ps;
-  S m_v(0.0), m_q(0.0);
-  if (c.lc) {
-    const FlowDirection<S> f = lc_flow(e.q, Pt, P);
-    m_v = f.m_v;
-    m_q = f.m_q;
-  }
-  e.dev_mp = dl * m_v;
-  e.dev_sp = -dls;
-  const S eps_e = dev - e.dev_mp - e.dev_sp;
-  const ElasticStep<S> el = elastic_step_mixed(c.pn, eps_e, Sr, c.v, P);
-  e.G = c.shear * el.K_sec;
-  using std::sqrt;
-  S q2 = 1.5 * (c.ss + 4.0 * e.G * b + 4.0 * e.G * e.G * cc);
-  if (value(q2) < 0.0) q2 = S(0.0);
-  e.qtr = sqrt(q2);
-  // In the corner the deviator is returned to zero: its plastic strain is whatever that takes
-  // (no more than dlambda m_q, checked after convergence), and q = 0 is the equation.
-  e.deq_mp = S(0.0);
-  if (c.lc && value(e.qtr) > 0.0) e.deq_mp = c.corner ? e.qtr / (3.0 * e.G) : dl * m_q;
-  e.r[0] = (e.p - el.p) / c.pref;
-  e.r[1] = c.corner ? S(X[1]) : (e.q - (e.qtr - 3.0 * e.G * e.deq_mp)) / c.pref;
-  // pc(p0*_{n+1}) with ln(p0*_{n+1}/Pr) = ln(p0*_n/Pr) + v/(lambda0 - kappa) (Sr de_v^sp + de_v^mp)
-  // (model/hardening.hpp, model/yield.hpp)
-  const S h = c.v / (P.lambda0 - P.kappa) * (Sr * e.dev_sp + e.dev_mp);
-  e.pc = P.Pr * exp((P.lambda0 - P.kappa) / (lam - P.kappa) * (c.ln_p0n + h));
-  e.R = P.subloading ? evolve_R(c.Rn, e.dev_mp, e.deq_mp, P) : S(1.0);
-  if (c.lc) {
-    // yield_function of model/yield.hpp
-    using std::log;
-    const S size = P.subloading_form == SubloadingForm::apex ? e.R * (e.pc + ps) : e.R * e.pc + ps;
-    e.r[2] = eta_bar_pow(e.q, Pt, P) + log(Pt / size) / c.ln_rc;
-  } else {
-    e.r[2] = dl;
-  }
-  if (c.si) {
-    e.s0 = (c.s0n + kAtmosphere) * exp(-c.v / (lam - P.kappa_s) * (e.dev_sp + Sr * e.dev_mp)) -
-           kAtmosphere;
-    e.r[3] = (e.s0 - si) / (si + kAtmosphere);
-  } else {
-    e.r[3] = dls;
-  }
-}
-
 // p0*_{n+1} and s0_{n+1} at a solution (model/hardening.hpp).
-double p0_value(const Ctx& c, const Eval<D4>& e) {
-  return harden_p0(c.p0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.v, *c.P);
+double p0_value(const Ctx& c, const Linearised& e) {
+  return harden_p0(c.p0n, e.dev_sp, e.dev_mp, c.Sr, c.v, *c.P);
 }
-double s0_value(const Ctx& c, const Eval<D4>& e) {
-  if (c.si) return e.s0.v;
-  return harden_s0(c.s0n, e.dev_sp.v, e.dev_mp.v, c.Sr, c.lam, c.v, *c.P);
+double s0_value(const Ctx& c, const Linearised& e) {
+  if (c.si) return e.s0;
+  return harden_s0(c.s0n, e.dev_sp, e.dev_mp, c.Sr, c.lam, c.v, *c.P);
 }
 
-template <class S>
-double residual_norm(const Eval<S>& e) {
+double residual_norm(const Linearised& e) {
   double m = 0.0;
-  for (const S& r : e.r) {
-    if (!std::isfinite(value(r))) return INFINITY;
-    m = std::max(m, std::abs(value(r)));
+  for (double r : e.r) {
+    if (!std::isfinite(r)) return INFINITY;
+    m = std::max(m, std::abs(r));
   }
   return m;
 }
 
 // Merit function of the line search: the Newton step is a descent direction of |r|^2.
-template <class S>
-double merit(const Eval<S>& e) {
+double merit(const Linearised& e) {
   double m = 0.0;
-  for (const S& r : e.r) m += value(r) * value(r);
+  for (double r : e.r) m += r * r;
   return std::isfinite(m) ? m : INFINITY;
-}
-
-// The values of a residual evaluation, without derivatives.
-void copy_values(const Eval<double>& a, Eval<D4>& b) {
-  for (int i = 0; i < 4; ++i) b.r[i] = a.r[i];
-  b.p = a.p;
-  b.q = a.q;
-  b.G = a.G;
-  b.qtr = a.qtr;
-  b.s0 = a.s0;
-  b.R = a.R;
-  b.dev_mp = a.dev_mp;
-  b.deq_mp = a.deq_mp;
-  b.dev_sp = a.dev_sp;
-  b.pc = a.pc;
-}
-
-void eval_seeded_X(const Ctx& c, const double* X, Eval<D4>& e) {
-  D4 Xd[4];
-  for (int k = 0; k < 4; ++k) Xd[k] = D4::variable(X[k], k);
-  evaluate(c, Xd, c.z, e);
 }
 
 // LU with partial pivoting of a 4x4 matrix in place (Eigen's generic path is slow at this
@@ -262,28 +97,29 @@ struct Lu4 {
   }
 };
 
-Mat4 jacobian(const Eval<D4>& e) {
+Mat4 jacobian(const Linearised& e) {
   Mat4 J;
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) J(i, j) = e.r[i].d[j];
+    for (int j = 0; j < 4; ++j) J(i, j) = e.gr[i][j];
   return J;
 }
 
 // Newton with a backtracking line search that keeps P = p* + ps > 0 and the residual falling.
-bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Eval<D4>& E,
+// On return E holds the values at X; its Jacobian only if the last step was not predicted to be
+// the final one (the tangent linearises again at the solution).
+bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Linearised& E,
             double& min_P, bool& hit_q0) {
   const double ps = c.P->kt * c.z[3];
   const int rows = c.si ? 4 : 3;
   // two buffers: the accepted point and the line-search trial, swapped on acceptance
-  Eval<D4> buf;
-  Eval<D4>* cur = &E;
-  Eval<D4>* trial = &buf;
-  Eval<double> Ev{};  // values-only trial evaluations
+  Linearised buf;
+  Linearised* cur = &E;
+  Linearised* trial = &buf;
   auto done = [&](bool ok) {
     if (cur != &E) E = *cur;
     return ok;
   };
-  eval_seeded_X(c, X, E);
+  linearise<4>(c, X, E);
   double rn = residual_norm(E);
   double phi = merit(E);
   auto record = [&](double v) {
@@ -294,7 +130,7 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
     if (rn < opt.tolerance) return done(true);
     const Mat4 J = jacobian(*cur);
     Vec4 rhs;
-    for (int i = 0; i < 4; ++i) rhs[i] = -cur->r[i].v;
+    for (int i = 0; i < 4; ++i) rhs[i] = -cur->r[i];
     Lu4 lu;
     if (!lu.factor(J, rows)) return done(false);
     const Vec4 dX = lu.solve(rhs);
@@ -302,31 +138,26 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
     double alpha = 1.0;
     bool accepted = false;
     double Xn[4];
-    // Without the tangent, the derivatives at the solution are never used. When the quadratic
-    // model says this step is the last one (rn^2 < tolerance), the trial point is evaluated in
-    // values first, and again with derivatives only if Newton has to go on.
-    const bool values_first = !opt.tangent && rn * rn < opt.tolerance;
+    // The Jacobian at the solution is not needed by Newton (the tangent linearises there
+    // itself). When the quadratic model says this step is the last one (rn^2 < tolerance), the
+    // trial point is evaluated in values first, and again with derivatives only if Newton has
+    // to go on.
+    const bool values_first = rn * rn < opt.tolerance;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
       if (c.corner) Xn[1] = 0.0;  // q = 0 exactly in the corner
       min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
       if (Xn[1] < 0.0) hit_q0 = true;
       if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {
-        double rnn, phin;
-        if (values_first) {
-          evaluate(c, Xn, c.z, Ev);
-          rnn = residual_norm(Ev);
-          phin = merit(Ev);
-        } else {
-          eval_seeded_X(c, Xn, *trial);
-          rnn = residual_norm(*trial);
-          phin = merit(*trial);
-        }
+        if (values_first)
+          linearise<0>(c, Xn, *trial);
+        else
+          linearise<4>(c, Xn, *trial);
+        double rnn = residual_norm(*trial);
+        double phin = merit(*trial);
         if (phin < (1.0 - 2e-4 * alpha) * phi || rnn < opt.tolerance) {
-          if (values_first && rnn < opt.tolerance) {
-            copy_values(Ev, *trial);
-          } else if (values_first) {
-            eval_seeded_X(c, Xn, *trial);
+          if (values_first && !(rnn < opt.tolerance)) {
+            linearise<4>(c, Xn, *trial);
             rnn = residual_norm(*trial);
             phin = merit(*trial);
           }
@@ -347,17 +178,17 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Ev
   return done(rn < opt.tolerance);
 }
 
-// Consistent tangent and suction sensitivity from the converged point.
-void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, const Vec6& de,
-             Mat6& C, Vec6& dsig_dsi) {
-  D4 zs[4];
-  for (int k = 0; k < 4; ++k) zs[k] = D4::variable(c.z[k], k);
-  Eval<D4> Ez;
-  evaluate(c, X, zs, Ez);
-  const Mat4 J = jacobian(Ex);
-  Mat4 Rz;
+// Consistent tangent and suction sensitivity at the converged point X.
+void tangent(const Ctx& c, const double* X, const Vec6& sn, const Vec6& de, Mat6& C,
+             Vec6& dsig_dsi) {
+  Linearised L;
+  linearise<8>(c, X, L);
+  Mat4 J, Rz;
   for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 4; ++k) Rz(i, k) = Ez.r[i].d[k];
+    for (int k = 0; k < 4; ++k) {
+      J(i, k) = L.gr[i][k];
+      Rz(i, k) = L.gr[i][4 + k];
+    }
   Lu4 lu;
   Mat4 dXdz;
   if (lu.factor(J, c.si ? 4 : 3)) {
@@ -365,19 +196,21 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
   } else {
     dXdz.setConstant(NAN);  // flagged by the finite check of the caller
   }
-  auto total = [&](const D4& ox, const D4& oz) {
-    Vec4 g;
+  // total derivative d(.)/dz of an intermediate: its partial in z plus its partials in X times
+  // dX/dz
+  auto total = [&](const detail::Grad& g) {
+    Vec4 t;
     for (int k = 0; k < 4; ++k) {
-      g[k] = oz.d[k];
-      for (int j = 0; j < 4; ++j) g[k] += ox.d[j] * dXdz(j, k);
+      t[k] = g[4 + k];
+      for (int j = 0; j < 4; ++j) t[k] += g[j] * dXdz(j, k);
     }
-    return g;
+    return t;
   };
-  const Vec4 gp = total(Ex.p, Ez.p);
-  const Vec4 gq = total(Ex.q, Ez.q);
-  const Vec4 gG = total(Ex.G, Ez.G);
-  const Vec4 gqt = total(Ex.qtr, Ez.qtr);
-  const double G = Ez.G.v, q = Ez.q.v, qtr = Ez.qtr.v;
+  const Vec4 gp = total(L.gp);
+  const Vec4 gq = total(L.gq);
+  const Vec4 gG = total(L.gG);
+  const Vec4 gqt = total(L.gqt);
+  const double G = L.G, q = L.q, qtr = L.qtr;
   double ratio = 1.0;
   Vec4 gratio = Vec4::Zero();
   if (qtr > 0.0) {
@@ -407,14 +240,6 @@ void tangent(const Ctx& c, const double* X, const Eval<D4>& Ex, const Vec6& sn, 
     }
     dsig_dsi[i] = str_i * gratio[3] + de2_i * gG[3] - (i < 3 ? gp[3] : 0.0);
   }
-}
-
-// subloading_ratio of model/yield.hpp with ln rc given.
-double subloading_ratio_ln(double p, double q, double pc, double ps, const CasmfParams& P,
-                           double ln_rc) {
-  const double Pt = p + ps;
-  const double g = Pt * std::exp(ln_rc * eta_bar_pow(q, Pt, P));
-  return P.subloading_form == SubloadingForm::apex ? g / (pc + ps) : (g - ps) / pc;
 }
 
 bool finite_state(const MaterialState& s) {
@@ -567,8 +392,8 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   const Vec6 de = deviator(deps_m);
   const double pn = mean_pressure(n.sig);
   const double ps = P.kt * si1;
-  const double ebeta = std::exp(-P.beta * si1);
-  const double lam = P.lambda0 * ((1.0 - P.r) * ebeta + P.r);  // lambda(si), eq. 43
+  const Dual<1> lam_d = lambda_si(Dual<1>::variable(si1, 0), P);  // with d lambda / d si
+  const double lam = lam_d.v;
 
   Ctx c;
   c.P = &P;
@@ -585,7 +410,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.Sr = Sr1;
   c.dSr = sv1.dSr;
   c.lam = lam;
-  c.dlam = -P.lambda0 * (1.0 - P.r) * P.beta * ebeta;
+  c.dlam = lam_d.d[0];
   c.ln_rc = P.ln_rc();
   c.shear = P.shear_factor();
   c.ln_p0n = std::log(n.p0 / P.Pr);
@@ -599,7 +424,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   using D2 = Dual<2>;
   D2 Sr_d(Sr1);
   Sr_d.d[1] = sv1.dSr;
-  const ElasticStep<D2> el_d = elastic_step_mixed(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
+  const ElasticStep<D2> el_d = elastic_step(pn, D2::variable(c.z[0] + dls0, 0), Sr_d, v, P);
   const ElasticStep<double> el{el_d.p.v, el_d.K_sec.v};
   const double G_tr = P.shear_factor() * el.K_sec;
   const double q_tr =
@@ -607,24 +432,24 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   const double pc_tr = preconsolidation_pc(p0_tr, lam, P);
   c.pref = std::max({std::abs(pn), std::abs(el.p), pc_tr + ps, P.p_min});
 
-  auto finish = [&](const double* X, const Eval<D4>& E, Status st) {
+  auto finish = [&](const double* X, const Linearised& E, Status st) {
     MaterialState& s = out.state;
     s = n;
-    const double p = E.p.v, q = E.q.v, G = E.G.v, qtr = E.qtr.v;
+    const double p = E.p, q = E.q, G = E.G, qtr = E.qtr;
     const Vec6 str = sn + 2.0 * G * de;
     s.sig = -p * I + (qtr > 0.0 ? (q / qtr) * str : str);
     s.p0 = p0_value(c, E);
     s.s0 =
         c.si ? si1 : std::max(s0_value(c, E), 0.0);  // compaction cannot push the threshold below 0
     s.e = v * std::exp(-volumetric_strain(in.deps)) - 1.0;
-    s.ev_p += E.dev_mp.v + E.dev_sp.v;
-    s.eq_p += E.deq_mp.v;
-    s.ev_sp += E.dev_sp.v;
-    out.pc = E.pc.v;
+    s.ev_p += E.dev_mp + E.dev_sp;
+    s.eq_p += E.deq_mp;
+    s.ev_sp += E.dev_sp;
+    out.pc = E.pc;
     out.si_active = c.si;
     out.status = st;
     if (opt.tangent) {
-      tangent(c, X, E, sn, de, out.tangent, out.dsig_dsi);
+      tangent(c, X, sn, de, out.tangent, out.dsig_dsi);
       out.dsig_dT = out.dsig_dsi * dsi_dT - out.tangent * ((P.alpha_T / 3.0) * I);
     }
     // without the tangent, out.tangent keeps its zero initial value
@@ -675,10 +500,10 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return out;
   }
 
-  const double R_tr = subloading_ratio_ln(el.p, q_tr, pc_tr, ps, P, c.ln_rc);
+  const double R_tr = subloading_ratio(el.p, q_tr, pc_tr, ps, P, c.ln_rc);
   c.lc = P.subloading ? R_tr > n.R : R_tr > 1.0;
   double X[4] = {el.p / c.pref, q_tr / c.pref, 0.0, dls0};
-  Eval<D4> E;
+  Linearised E;
   if (!c.lc && !c.si) {
     elastic_step_closed_form(c, el_d, n, in, sn, de, dsi_dT, out);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
@@ -686,7 +511,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     return out;
   }
   if (!c.lc) {
-    eval_seeded_X(c, X, E);
+    linearise<0>(c, X, E);
     finish(X, E, c.si ? Status::plastic : Status::elastic);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
     out.step_factor = 2.0;
@@ -731,24 +556,24 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     }
     if (c.corner && q_tr > 0.0) {
       // the corner is consistent only if the flow rule can supply the deviatoric plastic strain
-      const FlowDirection<double> f = lc_flow(0.0, E.p.v + ps, P);
-      if (E.deq_mp.v > X[2] * f.m_q * (1.0 + 1e-9) + 1e-300) {
+      const FlowDirection<double> f = lc_flow(0.0, E.p + ps, P);
+      if (E.deq_mp > X[2] * f.m_q * (1.0 + 1e-9) + 1e-300) {
         // not in the corner after all: restart the regular return from the corner solution,
         // with the small positive q that its multiplier implies
         c.corner = false;
-        X[1] = std::max(q_tr - 3.0 * E.G.v * X[2] * f.m_q, 0.0) / c.pref;
+        X[1] = std::max(q_tr - 3.0 * E.G * X[2] * f.m_q, 0.0) / c.pref;
         continue;
       }
     }
     break;
   }
-  if (!(X[2] >= 0.0) || !(E.R.v > 0.0)) {
+  if (!(X[2] >= 0.0) || !(E.R > 0.0)) {
     out.status = Status::failed;
     out.iterations = iters;
     return out;
   }
   finish(X, E, Status::plastic);
-  out.state.R = E.R.v;
+  out.state.R = E.R;
   out.iterations = iters;
   out.step_factor = iters <= 4 ? 1.5 : (iters <= 8 ? 1.0 : 0.7);
   return out;

@@ -135,9 +135,11 @@ template <int N>
 inline Dual<N> pow(const Dual<N>& x, const Dual<N>& y) {
   return exp(y * log(x));
 }
+// expm1 with its derivative exp = 1 + expm1 from the same call.
 template <int N>
 inline Dual<N> expm1(const Dual<N>& x) {
-  return Dual<N>::chain(std::expm1(x.v), std::exp(x.v), x);
+  const double e = std::expm1(x.v);
+  return Dual<N>::chain(e, 1.0 + e, x);
 }
 template <int N>
 inline Dual<N> abs(const Dual<N>& x) {

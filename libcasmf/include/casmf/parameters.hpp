@@ -48,7 +48,7 @@ struct CasmfParams {
   // Derived quantities used in the hot path.
   double ln_rc() const;
   double shear_factor() const { return 3.0 * (1.0 - 2.0 * nu) / (2.0 * (1.0 + nu)); }
-  // lambda(si) of eq. 43.
+  // lambda(si) of eq. 43 (lambda_si of model/yield.hpp, the one definition).
   double lambda_of(double si) const;
 };
 

@@ -1,6 +1,18 @@
 // A tiny user of the installed library: one plastic step of isotropic compression.
+#include <casmf/explicit_reference.hpp>
 #include <casmf/integrate.hpp>
+#include <casmf/model/elasticity.hpp>
+#include <casmf/model/flow.hpp>
+#include <casmf/model/hardening.hpp>
+#include <casmf/model/yield.hpp>
+#include <casmf/relations/permeability.hpp>
+#include <casmf/relations/thermal.hpp>
+#include <casmf/umat_adapter.hpp>
 #include <cstdio>
+
+#if __cplusplus != 201703L
+#error "the consumer is meant to be compiled as C++17"
+#endif
 
 int main() {
   casmf::CasmfParams p;

@@ -4,6 +4,7 @@
 // Sr at its end value: p + c = (p_n + c) exp(v eps_e / kappa), c = kappa (1 - Sr) Ki / v, and
 // linearly (constant K) below p_min. The deviator uses the secant shear modulus of the step.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "casmf/dual.hpp"
@@ -17,43 +18,48 @@ struct ElasticStep {
   S K_sec;  // secant bulk modulus (p_{n+1} - p_n) / eps_e, Pa
 };
 
-// expm1(x)/x, smooth through x = 0.
-template <class S>
-inline S expm1_over_x(const S& x) {
-  using std::abs;
-  using std::expm1;
-  if (std::abs(value(x)) < 1e-4) return 1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0)));
-  return expm1(x) / x;
-}
-
 // Tangent bulk modulus at pressure p (the rate form), Pa.
 inline double tangent_bulk_modulus(double p, double Sr, double v, const CasmfParams& P) {
   return v * std::max(p, P.p_min) / P.kappa + (1.0 - Sr) * P.Ki;
 }
 
-// p*_{n+1} after an elastic volumetric strain eps_e (compression-positive) from p_n.
-template <class S>
-ElasticStep<S> elastic_step(double pn, const S& eps, const S& Sr, double v, const CasmfParams& P) {
+// p*_{n+1} after an elastic volumetric strain eps_e (compression-positive) from p_n: the one
+// elastic law of the library. The strain and the saturation may be of different types (the
+// return mapping differentiates with respect to the strain with Sr constant, the tangent with
+// respect to both). One transcendental call on the usual branch:
+//   p = p_n + (p_n + c) expm1(a eps),  K_sec = (p_n + c) a expm1(a eps) / (a eps),  a = v/kappa.
+template <class S, class SR = S>
+ElasticStep<S> elastic_step(double pn, const S& eps, const SR& Sr, double v, const CasmfParams& P) {
   using std::exp;
+  using std::expm1;
   using std::log;
   const double a = v / P.kappa;
   const double pm = P.p_min;
-  const S ki = (1.0 - Sr) * P.Ki;
-  const S c = ki / a;
-  const S Kmin = a * pm + ki;
+  const SR ki = (1.0 - Sr) * P.Ki;
+  const SR c = ki / a;
+  const SR Kmin = a * pm + ki;
   auto secant = [&](const S& p) -> S {
-    return std::abs(value(eps)) > 1e-13 ? (p - pn) / eps : Kmin;
+    return std::abs(value(eps)) > 1e-13 ? S((p - pn) / eps) : S(Kmin);
   };
   if (pn >= pm) {
-    const S p = (pn + c) * exp(a * eps) - c;
-    if (value(p) >= pm) return {p, (pn + c) * a * expm1_over_x(S(a * eps))};
-    const S eps1 = log((pm + c) / (pn + c)) / a;  // strain at which p reaches p_min
+    const S x = a * eps;
+    const S em1 = expm1(x);
+    const SR pnc = pn + c;
+    const S p = pnc * em1 + pn;
+    if (value(p) >= pm) {
+      // expm1(x)/x, smooth through x = 0
+      const S ratio = std::abs(value(x)) < 1e-4
+                          ? S(1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))))
+                          : S(em1 / x);
+      return {p, pnc * a * ratio};
+    }
+    const SR eps1 = log((pm + c) / (pn + c)) / a;  // strain at which p reaches p_min
     const S p2 = pm + Kmin * (eps - eps1);
     return {p2, secant(p2)};
   }
   const S p = pn + Kmin * eps;
-  if (value(p) <= pm) return {p, Kmin};
-  const S eps1 = (pm - pn) / Kmin;
+  if (value(p) <= pm) return {p, S(Kmin)};
+  const SR eps1 = (pm - pn) / Kmin;
   const S p2 = (pm + c) * exp(a * (eps - eps1)) - c;
   return {p2, secant(p2)};
 }

@@ -49,10 +49,15 @@ inline S yield_function(const S& p, const S& q, const S& pc, const S& ps, const 
 }
 
 // The R for which the subloading surface passes through (p, q); P = p + ps > 0 required.
-inline double subloading_ratio(double p, double q, double pc, double ps, const CasmfParams& P) {
+// ln_rc = ln(rc), given by callers that hold it.
+inline double subloading_ratio(double p, double q, double pc, double ps, const CasmfParams& P,
+                               double ln_rc) {
   const double Pt = p + ps;
-  const double g = Pt * std::exp(P.ln_rc() * eta_bar_pow(q, Pt, P));
+  const double g = Pt * std::exp(ln_rc * eta_bar_pow(q, Pt, P));
   return P.subloading_form == SubloadingForm::apex ? g / (pc + ps) : (g - ps) / pc;
+}
+inline double subloading_ratio(double p, double q, double pc, double ps, const CasmfParams& P) {
+  return subloading_ratio(p, q, pc, ps, P, P.ln_rc());
 }
 
 }  // namespace casmf
