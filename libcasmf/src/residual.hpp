@@ -130,6 +130,10 @@ void linearise(const Ctx& c, const double* X, Linearised& e) {
     const ElasticStep<double> el = elastic_step(c.pn, eps_e, Sr, c.v, P);
     pe = {el.p, 0, 0};
     K = {el.K_sec, 0, 0};
+  } else if (!dz) {  // Sr is a constant of the Newton iterations
+    const ElasticStep<Dual<1>> el = elastic_step(c.pn, Dual<1>::variable(eps_e, 0), Sr, c.v, P);
+    pe = {el.p.v, el.p.d[0], 0};
+    K = {el.K_sec.v, el.K_sec.d[0], 0};
   } else {
     const ElasticStep<D2> el =
         elastic_step(c.pn, D2::variable(eps_e, 0), D2::variable(Sr, 1), c.v, P);

@@ -105,16 +105,19 @@ Mat4 jacobian(const Linearised& e) {
 }
 
 // Newton with a backtracking line search that keeps P = p* + ps > 0 and the residual falling.
-// On return E holds the values at X; its Jacobian only if the last step was not predicted to be
-// the final one (the tangent linearises again at the solution).
+// On return E holds the values at X. When the quadratic model predicts the last step, the trial
+// is evaluated in values alone, or with dr/dX and dr/dz if the tangent is wanted (then *full is
+// set: E is linearised at the solution, and the tangent need not evaluate it again).
 bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Linearised& E,
-            double& min_P, bool& hit_q0) {
+            double& min_P, bool& hit_q0, bool* full) {
   const double ps = c.P->kt * c.z[3];
   const int rows = c.si ? 4 : 3;
   // two buffers: the accepted point and the line-search trial, swapped on acceptance
   Linearised buf;
   Linearised* cur = &E;
   Linearised* trial = &buf;
+  bool trial_full = false;
+  *full = false;
   auto done = [&](bool ok) {
     if (cur != &E) E = *cur;
     return ok;
@@ -138,10 +141,10 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Li
     double alpha = 1.0;
     bool accepted = false;
     double Xn[4];
-    // The Jacobian at the solution is not needed by Newton (the tangent linearises there
-    // itself). When the quadratic model says this step is the last one (rn^2 < tolerance), the
-    // trial point is evaluated in values first, and again with derivatives only if Newton has
-    // to go on.
+    // The Jacobian dr/dX at the solution is not needed by Newton. When the quadratic model
+    // says this step is the last one (rn^2 < tolerance), the trial point is evaluated in values
+    // first (with dr/dz too when the tangent is wanted), and again with dr/dX only if Newton
+    // has to go on.
     const bool values_first = rn * rn < opt.tolerance;
     for (int ls = 0; ls < 20; ++ls) {
       for (int k = 0; k < 4; ++k) Xn[k] = X[k] + alpha * dX[k];
@@ -149,14 +152,17 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Li
       min_P = std::min(min_P, (Xn[0] * c.pref + ps) / c.pref);
       if (Xn[1] < 0.0) hit_q0 = true;
       if (Xn[0] * c.pref + ps > 0.0 && Xn[1] >= 0.0) {
-        if (values_first)
+        trial_full = values_first && opt.tangent;
+        if (trial_full)
+          linearise<8>(c, Xn, *trial);
+        else if (values_first)
           linearise<0>(c, Xn, *trial);
         else
           linearise<4>(c, Xn, *trial);
         double rnn = residual_norm(*trial);
         double phin = merit(*trial);
         if (phin < (1.0 - 2e-4 * alpha) * phi || rnn < opt.tolerance) {
-          if (values_first && !(rnn < opt.tolerance)) {
+          if (values_first && !trial_full && !(rnn < opt.tolerance)) {
             linearise<4>(c, Xn, *trial);
             rnn = residual_norm(*trial);
             phin = merit(*trial);
@@ -174,15 +180,18 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Li
     if (!accepted) return done(false);
     for (int k = 0; k < 4; ++k) X[k] = Xn[k];
     std::swap(cur, trial);
+    *full = trial_full;
   }
   return done(rn < opt.tolerance);
 }
 
-// Consistent tangent and suction sensitivity at the converged point X.
-void tangent(const Ctx& c, const double* X, const Vec6& sn, const Vec6& de, Mat6& C,
-             Vec6& dsig_dsi) {
-  Linearised L;
-  linearise<8>(c, X, L);
+// Consistent tangent and suction sensitivity at the converged point X; E is the residual there,
+// with dr/dX and dr/dz if full (otherwise it is linearised again).
+void tangent(const Ctx& c, const double* X, const Linearised& E, bool full, const Vec6& sn,
+             const Vec6& de, Mat6& C, Vec6& dsig_dsi) {
+  Linearised Lz;
+  if (!full) linearise<8>(c, X, Lz);
+  const Linearised& L = full ? E : Lz;
   Mat4 J, Rz;
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) {
@@ -228,18 +237,16 @@ void tangent(const Ctx& c, const double* X, const Vec6& sn, const Vec6& de, Mat6
   }
   // C = -I (x) dp + s_tr (x) dr + ratio (2 de (x) dG + 2 G P_dev)
   const double g2 = 2.0 * G * ratio;
-  for (int i = 0; i < 6; ++i) {
-    const double str_i = sn[i] + 2.0 * G * de[i];
-    const double de2_i = 2.0 * ratio * de[i];
-    for (int j = 0; j < 6; ++j) {
-      double v = str_i * dr[j] + de2_i * dG[j];
-      if (i < 3) v -= dp[j];
-      if (i == j) v += g2;
-      if (i < 3 && j < 3) v -= g2 / 3.0;
-      C(i, j) = v;
-    }
-    dsig_dsi[i] = str_i * gratio[3] + de2_i * gG[3] - (i < 3 ? gp[3] : 0.0);
-  }
+  const Vec6 str = sn + 2.0 * G * de;
+  const Vec6 de2 = 2.0 * ratio * de;
+  const Eigen::Matrix<double, 1, 6> dpr = Eigen::Map<const Eigen::Matrix<double, 1, 6>>(dp);
+  C.noalias() = str * Eigen::Map<const Eigen::Matrix<double, 1, 6>>(dr) +
+                de2 * Eigen::Map<const Eigen::Matrix<double, 1, 6>>(dG);
+  C.topRows<3>().rowwise() -= dpr;
+  C.diagonal().array() += g2;
+  C.topLeftCorner<3, 3>().array() -= g2 / 3.0;
+  dsig_dsi = str * gratio[3] + de2 * gG[3];
+  dsig_dsi.head<3>().array() -= gp[3];
 }
 
 bool finite_state(const MaterialState& s) {
@@ -295,6 +302,7 @@ const char* status_name(Status s) {
 
 CasmfModel::CasmfModel(const CasmfParams& p) : p_(p) {
   p_.validate();
+  ln_rc_ = p_.ln_rc();
 }
 
 double CasmfModel::pc(double p0, double si) const {
@@ -375,6 +383,11 @@ StepResult CasmfModel::integrate(const MaterialState& n, const StepInput& in,
   return r;
 }
 
+void CasmfModel::integrate_many(const MaterialState* n, const StepInput* in, StepResult* out,
+                                std::size_t count, const IntegrateOptions& opt) const {
+  for (std::size_t i = 0; i < count; ++i) out[i] = integrate(n[i], in[i], opt);
+}
+
 StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& in,
                                       const IntegrateOptions& opt) const {
   const CasmfParams& P = p_;
@@ -411,7 +424,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.dSr = sv1.dSr;
   c.lam = lam;
   c.dlam = lam_d.d[0];
-  c.ln_rc = P.ln_rc();
+  c.ln_rc = ln_rc_;
   c.shear = P.shear_factor();
   c.ln_p0n = std::log(n.p0 / P.Pr);
 
@@ -419,7 +432,6 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   c.si = !opt.elastic_only && si1 > n.s0;
   const double dls0 =
       c.si ? (lam - P.kappa_s) / v * std::log((si1 + kAtmosphere) / (n.s0 + kAtmosphere)) : 0.0;
-  const double p0_tr = harden_p0(n.p0, -dls0, 0.0, Sr1, v, P);
   // The predictor carries d/d eps_v and d/d si: a purely elastic step needs nothing more.
   using D2 = Dual<2>;
   D2 Sr_d(Sr1);
@@ -429,10 +441,13 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   const double G_tr = P.shear_factor() * el.K_sec;
   const double q_tr =
       std::sqrt(std::max(0.0, 1.5 * (c.ss + 4.0 * G_tr * c.z[1] + 4.0 * G_tr * G_tr * c.z[2])));
-  const double pc_tr = preconsolidation_pc(p0_tr, lam, P);
+  // pc of the trial p0* = p0*_n exp(-v/(lambda0 - kappa) Sr dlambda_s) (model/hardening.hpp),
+  // from its logarithm as in the residual
+  const double pc_tr = P.Pr * std::exp((P.lambda0 - P.kappa) / (lam - P.kappa) *
+                                       (c.ln_p0n + v / (P.lambda0 - P.kappa) * (Sr1 * -dls0)));
   c.pref = std::max({std::abs(pn), std::abs(el.p), pc_tr + ps, P.p_min});
 
-  auto finish = [&](const double* X, const Linearised& E, Status st) {
+  auto finish = [&](const double* X, const Linearised& E, bool full, Status st) {
     MaterialState& s = out.state;
     s = n;
     const double p = E.p, q = E.q, G = E.G, qtr = E.qtr;
@@ -449,8 +464,11 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     out.si_active = c.si;
     out.status = st;
     if (opt.tangent) {
-      tangent(c, X, sn, de, out.tangent, out.dsig_dsi);
-      out.dsig_dT = out.dsig_dsi * dsi_dT - out.tangent * ((P.alpha_T / 3.0) * I);
+      tangent(c, X, E, full, sn, de, out.tangent, out.dsig_dsi);
+      // d sigma/dT at fixed strain: through the suction, and the thermal strain (alpha_T/3) dT I
+      out.dsig_dT = out.dsig_dsi * dsi_dT;
+      if (P.alpha_T != 0.0)
+        out.dsig_dT -= (P.alpha_T / 3.0) * out.tangent.leftCols<3>().rowwise().sum();
     }
     // without the tangent, out.tangent keeps its zero initial value
     if (!finite_state(s) || (opt.tangent && !out.tangent.allFinite())) out.status = Status::failed;
@@ -512,7 +530,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   }
   if (!c.lc) {
     linearise<0>(c, X, E);
-    finish(X, E, c.si ? Status::plastic : Status::elastic);
+    finish(X, E, false, c.si ? Status::plastic : Status::elastic);
     out.state.R = P.subloading ? R_tr : std::min(R_tr, 1.0);
     out.step_factor = 2.0;
     return out;
@@ -521,12 +539,13 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
   // LC plastic: Newton, with the SI mechanism switched on or off until the active set is
   // consistent (multiplier >= 0, surface <= 0, complementarity).
   int iters = 0;
+  bool full = false;
   double min_P = INFINITY;
   c.corner = !(q_tr > 0.0);
   const double X_tr[4] = {X[0], X[1], X[2], X[3]};
   for (int pass = 0; pass < 6; ++pass) {
     bool hit_q0 = false;
-    const bool ok = newton(c, X, opt, iters, E, min_P, hit_q0);
+    const bool ok = newton(c, X, opt, iters, E, min_P, hit_q0, &full);
     if (!ok && hit_q0 && !c.corner) {
       // the deviator wants to pass through zero: solve again with the corner active
       c.corner = true;
@@ -572,7 +591,7 @@ StepResult CasmfModel::integrate_once(const MaterialState& n, const StepInput& i
     out.iterations = iters;
     return out;
   }
-  finish(X, E, Status::plastic);
+  finish(X, E, full, Status::plastic);
   out.state.R = E.R;
   out.iterations = iters;
   out.step_factor = iters <= 4 ? 1.5 : (iters <= 8 ? 1.0 : 0.7);

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "../../libcasmf/src/residual.hpp"
+#include "casmf/integrate.hpp"
 
 namespace casmf::detail {
 namespace {
@@ -84,7 +86,7 @@ void check(const Case& k, std::mt19937& rng) {
     for (int j = 0; j < 4; ++j) {
       ASSERT_TRUE(std::isfinite(L.gr[i][j]) && std::isfinite(L.gr[i][4 + j]));
       EXPECT_LT(rel(L.gr[i][j], Ex.r[i].d[j], 1e-300 + sx), 1e-11) << "dr" << i << "/dX" << j;
-      EXPECT_LT(rel(L4.gr[i][j], L.gr[i][j], 1e-300 + sx), 1e-14);
+      EXPECT_LT(rel(L4.gr[i][j], L.gr[i][j], 1e-300 + sx), 1e-12);  // round-off apart
       EXPECT_LT(rel(L.gr[i][4 + j], Ez.r[i].d[j], 1e-300 + sz), 1e-11) << "dr" << i << "/dz" << j;
     }
   }
@@ -133,3 +135,50 @@ TEST(Residual, ChainRuleMatchesDualNumbers) {
 
 }  // namespace
 }  // namespace casmf::detail
+
+namespace casmf {
+namespace {
+
+// The batch entry point gives the one-point call's numbers, point by point, on a block that mixes
+// elastic, LC and LC+SI steps.
+TEST(IntegrateMany, AgreesWithOnePointCalls) {
+  CasmfParams P;
+  const CasmfModel m(P);
+  const double T0 = 273.15 - 3.0;
+  const double si0 = m.suction(T0);
+  MaterialState s = m.initial_state(-2e5 * identity6(), 0.65e6, 1.2e6 + si0, 1.21, si0);
+  std::vector<MaterialState> n;
+  std::vector<StepInput> in;
+  for (int k = 0; k < 300; ++k) {
+    StepInput x;
+    const double a = 2e-5 * (1.0 + 0.5 * std::sin(0.01 * k));
+    x.deps << 0.3 * a, 0.3 * a, -a, 0.05 * a, 0.0, 0.0;
+    if (k % 3 == 1) x.deps *= -0.3;  // unloading: elastic
+    x.T_n = T0;
+    x.T_np1 = k % 3 == 2 ? m.params().sfcc.cc.temperature(s.s0) - 0.002 : T0;  // SI active
+    n.push_back(s);
+    in.push_back(x);
+    s = m.integrate(s, x).state;
+  }
+  std::vector<StepResult> out(n.size());
+  m.integrate_many(n.data(), in.data(), out.data(), n.size());
+  int plastic = 0, si = 0;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const StepResult r = m.integrate(n[i], in[i]);
+    ASSERT_EQ(int(out[i].status), int(r.status));
+    ASSERT_NE(r.status, Status::failed);
+    EXPECT_EQ(out[i].iterations, r.iterations);
+    const double ss = r.state.sig.norm(), cs = r.tangent.norm();
+    EXPECT_LE((out[i].state.sig - r.state.sig).norm(), 1e-12 * ss);
+    EXPECT_LE((out[i].tangent - r.tangent).norm(), 1e-12 * cs);
+    EXPECT_LE(std::abs(out[i].state.p0 - r.state.p0), 1e-12 * r.state.p0);
+    EXPECT_LE(std::abs(out[i].state.s0 - r.state.s0), 1e-12 * r.state.s0);
+    plastic += r.status == Status::plastic;
+    si += r.si_active;
+  }
+  EXPECT_GT(plastic, 50);
+  EXPECT_GT(si, 20);
+}
+
+}  // namespace
+}  // namespace casmf

@@ -2,6 +2,8 @@
 // step's loading in; state at n+1, consistent tangent, status, iteration count and a proposed
 // step factor out. No allocation inside the call.
 #pragma once
+#include <cstddef>
+
 #include "casmf/parameters.hpp"
 #include "casmf/tensor.hpp"
 
@@ -71,6 +73,11 @@ class CasmfModel {
 
   StepResult integrate(const MaterialState& n, const StepInput& in,
                        const IntegrateOptions& opt = {}) const;
+  // A block of material points: out[i] = integrate(n[i], in[i], opt) for i < count, the same
+  // numbers as the one-point call (which stays the reference). Points are independent; the
+  // caller may split blocks across threads.
+  void integrate_many(const MaterialState* n, const StepInput* in, StepResult* out,
+                      std::size_t count, const IntegrateOptions& opt = {}) const;
 
   // Helpers that callers use to build and report states.
   double suction(double T) const { return p_.sfcc.cc.suction(T); }
@@ -86,6 +93,7 @@ class CasmfModel {
   StepResult integrate_once(const MaterialState& n, const StepInput& in,
                             const IntegrateOptions& opt) const;
   CasmfParams p_;
+  double ln_rc_ = 0.0;  // ln rc, once
 };
 
 }  // namespace casmf
