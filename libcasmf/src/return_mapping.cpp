@@ -373,7 +373,8 @@ StepResult CasmfModel::integrate(const MaterialState& n, const StepInput& in,
       rk.substeps = N;
       rk.iterations = iters;
       rk.step_factor = 1.0 / N;
-      return rk;
+      r = rk;
+      return r;  // every path returns r: the result is built in place (no copy on the usual path)
     }
   }
   r.state = n;
