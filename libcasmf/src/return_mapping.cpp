@@ -11,7 +11,9 @@
 #include <cmath>
 
 #include "casmf/integrate.hpp"
+#include "lu4.hpp"
 #include "residual.hpp"
+#include "tangent.hpp"
 
 namespace casmf {
 
@@ -20,8 +22,10 @@ namespace {
 using detail::Ctx;
 using detail::linearise;
 using detail::Linearised;
-using Mat4 = Eigen::Matrix<double, 4, 4>;
-using Vec4 = Eigen::Matrix<double, 4, 1>;
+using detail::Lu4;
+using detail::Mat4;
+using detail::tangent;
+using detail::Vec4;
 
 // p0*_{n+1} and s0_{n+1} at a solution (model/hardening.hpp).
 double p0_value(const Ctx& c, const Linearised& e) {
@@ -47,55 +51,6 @@ double merit(const Linearised& e) {
   for (double r : e.r) m += r * r;
   return std::isfinite(m) ? m : INFINITY;
 }
-
-// LU with partial pivoting of a 4x4 matrix in place (Eigen's generic path is slow at this
-// size). Returns false if singular. With n = 3 the last row must be (0, 0, 0, 1), as it is when
-// the SI mechanism is inactive (r3 = dlambda_s): it is then left out of the elimination, which
-// gives the same factors as the full elimination, without its operations on zeros.
-struct Lu4 {
-  double a[4][4];  // row-major: rows are swapped whole
-  int piv[4] = {0, 1, 2, 3};
-  int n = 4;
-  bool factor(const Mat4& m, int rows = 4) {
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) a[i][j] = m(i, j);
-    n = rows;
-    return n == 3 ? eliminate<3>() : eliminate<4>();
-  }
-  Vec4 solve(const Vec4& b) const { return n == 3 ? substitute<3>(b) : substitute<4>(b); }
-
- private:
-  template <int N>
-  bool eliminate() {
-    for (int k = 0; k < N; ++k) {
-      int p = k;
-      for (int i = k + 1; i < N; ++i)
-        if (std::abs(a[i][k]) > std::abs(a[p][k])) p = i;
-      piv[k] = p;
-      if (!(std::abs(a[p][k]) > 0.0)) return false;
-      if (p != k)
-        for (int j = 0; j < 4; ++j) std::swap(a[p][j], a[k][j]);
-      const double inv = 1.0 / a[k][k];
-      for (int i = k + 1; i < N; ++i) {
-        a[i][k] *= inv;
-        for (int j = k + 1; j < 4; ++j) a[i][j] -= a[i][k] * a[k][j];
-      }
-    }
-    return true;
-  }
-  template <int N>
-  Vec4 substitute(Vec4 b) const {
-    // rows were swapped whole (L included), so P b first, then L y = P b
-    for (int k = 0; k < N; ++k) std::swap(b[k], b[piv[k]]);
-    for (int k = 0; k < N; ++k)
-      for (int i = k + 1; i < N; ++i) b[i] -= a[i][k] * b[k];
-    for (int k = 3; k >= 0; --k) {
-      for (int j = k + 1; j < 4; ++j) b[k] -= a[k][j] * b[j];
-      b[k] /= a[k][k];
-    }
-    return b;
-  }
-};
 
 Mat4 jacobian(const Linearised& e) {
   Mat4 J;
@@ -183,70 +138,6 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Li
     *full = trial_full;
   }
   return done(rn < opt.tolerance);
-}
-
-// Consistent tangent and suction sensitivity at the converged point X; E is the residual there,
-// with dr/dX and dr/dz if full (otherwise it is linearised again).
-void tangent(const Ctx& c, const double* X, const Linearised& E, bool full, const Vec6& sn,
-             const Vec6& de, Mat6& C, Vec6& dsig_dsi) {
-  Linearised Lz;
-  if (!full) linearise<8>(c, X, Lz);
-  const Linearised& L = full ? E : Lz;
-  Mat4 J, Rz;
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 4; ++k) {
-      J(i, k) = L.gr[i][k];
-      Rz(i, k) = L.gr[i][4 + k];
-    }
-  Lu4 lu;
-  Mat4 dXdz;
-  if (lu.factor(J, c.si ? 4 : 3)) {
-    for (int k = 0; k < 4; ++k) dXdz.col(k) = -lu.solve(Rz.col(k));
-  } else {
-    dXdz.setConstant(NAN);  // flagged by the finite check of the caller
-  }
-  // total derivative d(.)/dz of an intermediate: its partial in z plus its partials in X times
-  // dX/dz
-  auto total = [&](const detail::Grad& g) {
-    Vec4 t;
-    for (int k = 0; k < 4; ++k) {
-      t[k] = g[4 + k];
-      for (int j = 0; j < 4; ++j) t[k] += g[j] * dXdz(j, k);
-    }
-    return t;
-  };
-  const Vec4 gp = total(L.gp);
-  const Vec4 gq = total(L.gq);
-  const Vec4 gG = total(L.gG);
-  const Vec4 gqt = total(L.gqt);
-  const double G = L.G, q = L.q, qtr = L.qtr;
-  double ratio = 1.0;
-  Vec4 gratio = Vec4::Zero();
-  if (qtr > 0.0) {
-    ratio = q / qtr;
-    gratio = (gq - ratio * gqt) / qtr;
-  }
-  // dz/deps_J: (-1 for normal J, w_J s_n,J, 2 w_J de_J, 0); the rows of d(p, q/q_tr, G)/deps
-  double dp[6], dr[6], dG[6];
-  for (int j = 0; j < 6; ++j) {
-    const double w = ddot_weight(j);
-    const double z0 = j < 3 ? -1.0 : 0.0, z1 = w * sn[j], z2 = 2.0 * w * de[j];
-    dp[j] = gp[0] * z0 + gp[1] * z1 + gp[2] * z2;
-    dr[j] = gratio[0] * z0 + gratio[1] * z1 + gratio[2] * z2;
-    dG[j] = gG[0] * z0 + gG[1] * z1 + gG[2] * z2;
-  }
-  // C = -I (x) dp + s_tr (x) dr + ratio (2 de (x) dG + 2 G P_dev)
-  const double g2 = 2.0 * G * ratio;
-  const Vec6 str = sn + 2.0 * G * de;
-  const Vec6 de2 = 2.0 * ratio * de;
-  const Eigen::Matrix<double, 1, 6> dpr = Eigen::Map<const Eigen::Matrix<double, 1, 6>>(dp);
-  C.noalias() = str * Eigen::Map<const Eigen::Matrix<double, 1, 6>>(dr) +
-                de2 * Eigen::Map<const Eigen::Matrix<double, 1, 6>>(dG);
-  C.topRows<3>().rowwise() -= dpr;
-  C.diagonal().array() += g2;
-  C.topLeftCorner<3, 3>().array() -= g2 / 3.0;
-  dsig_dsi = str * gratio[3] + de2 * gG[3];
-  dsig_dsi.head<3>().array() -= gp[3];
 }
 
 bool finite_state(const MaterialState& s) {
