@@ -6,6 +6,7 @@ add_executable(casmf_cli main.cpp cli.cpp cases_table.cpp ${CASMF_COMMAND_SOURCE
 set_target_properties(casmf_cli PROPERTIES OUTPUT_NAME casmf)
 target_include_directories(casmf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(casmf_cli PRIVATE casmf casmf_json casmf_driver casmf_calibration casmf_sph
+                                        casmf_sph_verification
                                         OpenMP::OpenMP_CXX)
 target_compile_definitions(casmf_cli PRIVATE CASMF_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
                                              CASMF_VERSION_STRING="${PROJECT_VERSION}")

@@ -17,8 +17,11 @@
 #include <sstream>
 
 #include "casmf/io/output.hpp"
-#include "casmf/sph/consolidation_reference.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
+#include "casmf/io/plot.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 #include "cli.hpp"
 #include "coupled_split.hpp"
 
@@ -79,9 +82,10 @@ Row run_one(const Variant& v, double dx) {
   auto m = sph::build_model(sph::scene_from_json(j, file, o));
   sph::RunOptions ro;
   ro.progress = false;
-  const sph::RunResult r = sph::run(*m, ro);
-  const json& c = r.coupled;
-  const json& e = r.summary.at("consolidation_reference");
+  const sph::RunResult r = sph::run_with_references(*m, ro);
+  const json summary = json::parse(r.summary);
+  const json& c = summary.at("coupled");
+  const json& e = summary.at("consolidation_reference");
   Row w;
   w.variant = v.name;
   w.dx = dx;
@@ -185,16 +189,9 @@ int bench_consolidation(const std::vector<std::string>& argv) {
   for (const Row& w : rows) print_row(w);
   std::printf("written %s (%.0f s in all)\n", csv_path.c_str(), total);
 
-  const std::string py = "/usr/bin/python3";
-  const std::string script = data_dir() + "/../sph/scripts/plot_consolidation_bench.py";
   const std::string png = (fs::path(out) / "work_precision.png").string();
-  if (!fs::exists(py)) {
-    std::printf("note: %s is missing; no PNG written\n", py.c_str());
-  } else if (std::system((py + " " + script + " " + csv_path + " " + png).c_str()) != 0) {
-    std::printf("note: the plotting script failed (is matplotlib installed?); no PNG written\n");
-  } else {
+  if (run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_consolidation_bench.py", {csv_path, png}))
     std::printf("written %s\n", png.c_str());
-  }
   return 0;
 }
 

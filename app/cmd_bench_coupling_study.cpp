@@ -14,6 +14,8 @@
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/output.hpp"
 #include "casmf/sph/coupling.hpp"
+#include "casmf/io/plot.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
 
@@ -65,7 +67,8 @@ int bench_coupling_study(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "coupling-study %zu/%zu: %s (dt_h_max %g s, N_m %d)\n", k + 1, vs.size(),
                  vs[k].label.c_str(), vs[k].dt_h_max, vs[k].n_m);
     const sph::RunResult r = sph::run(*m, ro);
-    const json& cp = r.summary.at("coupled");
+    const json summary = json::parse(r.summary);
+    const json& cp = summary.at("coupled");
     auto num = [](const json& x) { return x.is_null() ? std::string("nan") : x.dump(); };
     const json fail = cp.contains("failure") ? cp.at("failure") : json::object();
     csv << vs[k].label << "," << vs[k].dt_h_max << "," << vs[k].n_m << "," << cp.at("macro_steps")
@@ -75,11 +78,7 @@ int bench_coupling_study(const std::vector<std::string>& argv) {
         << (fail.empty() ? "nan" : num(fail.at("max_rate_m_s"))) << ",run" << k << "\n";
     write_file_atomic((std::filesystem::path(out) / "study.csv").string(), csv.str());
   }
-  const std::string py = "/usr/bin/python3";
-  const std::string cmd =
-      py + " " + CASMF_SPH_SCRIPTS_DIR + "/plot_coupling_study.py " + out + " > /dev/null 2>&1";
-  if (!std::filesystem::exists(py) || std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "note: no study.png (matplotlib missing or plot failed)\n");
+  run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_coupling_study.py", {out});
   std::printf("%s", csv.str().c_str());
   std::printf("written %s\n", out.c_str());
   return 0;

@@ -21,6 +21,7 @@
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"
 #include "coupled_split.hpp"
@@ -98,7 +99,8 @@ Rate measure(int n, int threads, long steps) {
   sph::RunOptions ro;
   ro.progress = false;
   const sph::RunResult r = sph::run(*m, ro);
-  const json& c = r.coupled;
+  const json summary = json::parse(r.summary);
+  const json& c = summary.at("coupled");
   Rate w;
   w.n = n;
   w.threads = threads;

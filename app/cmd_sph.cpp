@@ -16,8 +16,12 @@
 #include "casmf/io/output.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/io/plot.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 #include "cli.hpp"
+#include "sph_figures.hpp"
 
 namespace casmf::cli {
 namespace {
@@ -172,7 +176,6 @@ int run_sph(const std::vector<std::string>& argv) {
   sph::RunOptions o;
   o.out_dir = a.option("out", default_out("sph", file));
   o.progress = !a.flag("quiet");
-  o.figures = true;
   o.argv = argv_strings(argv);
   o.restart = a.option("restart", "");
   if (!o.restart.empty() && !m->mech)
@@ -180,7 +183,8 @@ int run_sph(const std::vector<std::string>& argv) {
   if (!o.restart.empty() && std::filesystem::absolute(o.out_dir) ==
                                 std::filesystem::absolute(o.restart).parent_path().parent_path())
     throw UsageError("--restart: give a new --out folder (the checkpoint's run is kept)");
-  const sph::RunResult r = sph::run(*m, o);
+  const sph::RunResult r = sph::run_with_references(*m, o);
+  sph_figures(*m, o.out_dir);
   std::printf("%s: %ld steps, %.3g s wall, %.3g particle-steps/s\n", s.name.c_str(), r.steps,
               r.wall_s, r.wall_s > 0 ? r.steps * double(m->P().n_real) / r.wall_s : 0.0);
   for (const auto& e : r.errors)
@@ -289,7 +293,7 @@ int bench_sph(const std::vector<std::string>& argv) {
     auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
     sph::RunOptions ro;
     ro.progress = true;
-    const sph::RunResult r = sph::run(*m, ro);
+    const sph::RunResult r = sph::run_with_references(*m, ro);
     WPRow w{name,
             method,
             m->scene.dx,
@@ -351,16 +355,8 @@ int bench_sph(const std::vector<std::string>& argv) {
   write_file_atomic((std::filesystem::path(out) / "heat_kernel_rates.csv").string(), rates.str());
 
   // the figure: a script beside the code that wrote the data
-  const std::string py = "/usr/bin/python3";
-  const std::string script = data_dir() + "/../sph/scripts/plot_work_precision.py";
-  if (!std::filesystem::exists(py)) {
-    std::printf("note: %s is missing; no PNG written\n", py.c_str());
-  } else {
-    const std::string cmd = py + " " + script + " " + path + " " +
-                            (std::filesystem::path(out) / "work_precision.png").string();
-    if (std::system(cmd.c_str()) != 0)
-      std::printf("note: the plotting script failed (is matplotlib installed?); no PNG written\n");
-  }
+  run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_work_precision.py",
+           {path, (std::filesystem::path(out) / "work_precision.png").string()});
   return 0;
 }
 
@@ -446,7 +442,7 @@ sph::RunResult run_case(const std::string& name, const std::string& out_dir,
   sph::RunOptions ro;
   ro.progress = false;
   ro.out_dir = (std::filesystem::path(out_dir) / name).string();
-  return sph::run(*m, ro);
+  return sph::run_with_references(*m, ro);
 }
 
 std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
@@ -500,7 +496,8 @@ std::vector<CaseRow> sph_verification(const std::string& out_dir, bool quick) {
     sph::SceneOverrides o;
     if (quick) o.end_s = 144000.0;
     const auto r = run_case("freezing_column", out_dir, o);
-    const auto& h = r.summary["hydraulic"];
+    const nlohmann::json summary = nlohmann::json::parse(r.summary);
+    const auto& h = summary["hydraulic"];
     double eT = 0.0, eS = 0.0, eP = 0.0;
     for (const auto& e : h["reference_errors"]) {
       eT = std::max(eT, e["T_max_abs_K"].get<double>());

@@ -6,10 +6,13 @@
 // quick: up to Tv = 0.5 at dx = 0.1 m.
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 #include "cli.hpp"
+#include "sph_figures.hpp"
 
 namespace casmf::cli {
 namespace {
@@ -38,10 +41,11 @@ std::vector<CaseRow> sph_coupled(const std::string& out_dir, bool quick) {
         sph::load_scene(data_dir() + "/scenes/" + std::string(sp.name) + ".json", o));
     sph::RunOptions ro;
     ro.progress = false;
-    ro.figures = true;
     ro.out_dir = (std::filesystem::path(out_dir) / sp.name).string();
-    const sph::RunResult r = sph::run(*m, ro);
-    const auto& c = r.summary.at("consolidation_reference");
+    const sph::RunResult r = sph::run_with_references(*m, ro);
+    sph_figures(*m, ro.out_dir);
+    const nlohmann::json summary = nlohmann::json::parse(r.summary);
+    const auto& c = summary.at("consolidation_reference");
     const std::string note = "max over Tv up to " +
                              std::to_string(c.at("errors").back().at("Tv").get<double>()) +
                              ", dx = " + std::to_string(m->scene.dx) + " m";
@@ -71,14 +75,15 @@ std::vector<CaseRow> sph_slopes(const std::string& out_dir, bool /*quick*/) {
     auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json"));
     sph::RunOptions ro;
     ro.progress = false;
-    ro.figures = true;
     ro.out_dir = (std::filesystem::path(out_dir) / name).string();
-    const sph::RunResult r = sph::run(*m, ro);
+    const sph::RunResult r = sph::run_with_references(*m, ro);
+    sph_figures(*m, ro.out_dir);
     double u_max = 0.0;
     const auto& F = m->mech->fields();
     for (std::size_t i = 0; i < m->P().n_real; ++i)
       u_max = std::max(u_max, std::hypot(F.u[0][i], F.u[1][i]));
-    const auto& f = r.summary.at("coupled").at("failure");
+    const nlohmann::json summary = nlohmann::json::parse(r.summary);
+    const auto& f = summary.at("coupled").at("failure");
     CaseRow row;
     row.name = std::string("sph: ") + name + " largest |u| (m)";
     row.error = u_max;

@@ -4,7 +4,7 @@ include(GoogleTest)
 set(CASMF_TEST_LIBS_libcasmf casmf casmf_json)
 set(CASMF_TEST_LIBS_driver casmf casmf_json casmf_driver)
 set(CASMF_TEST_LIBS_calibration casmf casmf_json casmf_driver casmf_calibration)
-set(CASMF_TEST_LIBS_sph casmf casmf_json casmf_sph)
+set(CASMF_TEST_LIBS_sph casmf casmf_json casmf_sph casmf_sph_verification)
 
 foreach(room libcasmf driver calibration sph)
   file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)

@@ -11,6 +11,7 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/material.hpp"
 #include "casmf/io/output.hpp"
+#include "casmf/io/plot.hpp"
 
 namespace casmf::calibration {
 
@@ -22,19 +23,6 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string o;
-  o.push_back('\'');
-  for (char c : s) {
-    if (c == '\'')
-      o.append("'\\''");
-    else
-      o.push_back(c);
-  }
-  o.push_back('\'');
-  return o;
 }
 
 // The value a free parameter has in the material file (the truth of a synthetic study).
@@ -50,23 +38,7 @@ double material_file_value(const Config& c, const FreeParameter& p) {
 }
 
 bool run_python(const std::string& script, const std::vector<std::string>& args) {
-  const char* py = "/usr/bin/python3";
-  const std::string probe = std::string(py) + " -c 'import matplotlib' >/dev/null 2>&1";
-  if (!fs::exists(py) || std::system(probe.c_str()) != 0) {
-    std::fprintf(stderr, "casmf: matplotlib (for %s) is not available: no figures\n", py);
-    return false;
-  }
-  std::string cmd = py;
-  cmd.push_back(' ');
-  cmd.append(shell_quote(std::string(CASMF_CALIBRATION_SCRIPTS_DIR) + "/" + script));
-  for (const auto& a : args) {
-    cmd.push_back(' ');
-    cmd.append(shell_quote(a));
-  }
-  cmd.append(" >/dev/null");
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::fprintf(stderr, "casmf: %s exited with %d\n", script.c_str(), rc);
-  return rc == 0;
+  return run_plot(std::string(CASMF_CALIBRATION_SCRIPTS_DIR) + "/" + script, args);
 }
 
 }  // namespace

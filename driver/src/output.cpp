@@ -5,47 +5,13 @@
 #include <filesystem>
 
 #include "casmf/io/output.hpp"
+#include "casmf/io/plot.hpp"
 
 namespace casmf::driver {
 
-namespace {
-std::string quote(const std::string& s) {
-  std::string o;
-  o.reserve(s.size() + 8);
-  o.push_back('\'');
-  for (char c : s) {
-    if (c == '\'') {
-      o.append("'\\''");
-    } else {
-      o.push_back(c);
-    }
-  }
-  o.push_back('\'');
-  return o;
-}
-}  // namespace
 
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
-  static int available = -1;
-  const char* py = "/usr/bin/python3";
-  if (available < 0) {
-    const std::string probe = std::string(py) + " -c 'import matplotlib' >/dev/null 2>&1";
-    available = std::filesystem::exists(py) && std::system(probe.c_str()) == 0;
-    if (!available)
-      std::fprintf(stderr, "casmf: matplotlib (for %s) is not available: no figures\n", py);
-  }
-  if (!available) return false;
-  std::string cmd = py;
-  cmd += ' ';
-  cmd += quote(std::string(CASMF_DRIVER_SCRIPTS_DIR) + "/" + script);
-  for (const auto& a : args) {
-    cmd += ' ';
-    cmd += quote(a);
-  }
-  cmd += " >/dev/null";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::fprintf(stderr, "casmf: %s exited with %d\n", script.c_str(), rc);
-  return rc == 0;
+  return run_plot(std::string(CASMF_DRIVER_SCRIPTS_DIR) + "/" + script, args);
 }
 
 nlohmann::json write_path_outputs(const PathSpec& spec, const PathResult& r, const std::string& dir,

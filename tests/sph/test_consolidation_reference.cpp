@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "casmf/sph/consolidation_reference.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 
 using namespace casmf::sph;
 

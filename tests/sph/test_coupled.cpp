@@ -14,10 +14,12 @@
 #include <unistd.h>
 
 #include "casmf/io/input_error.hpp"
-#include "casmf/sph/consolidation_reference.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 #include "test_data.hpp"
 
 using namespace casmf;
@@ -34,7 +36,7 @@ json run_scene(const json& j, const std::string& name) {
   auto m = build_model(scene_from_json(j, data("scenes/" + name), {}));
   RunOptions o;
   o.progress = false;
-  return run(*m, o).summary;
+  return json::parse(run_with_references(*m, o).summary);
 }
 
 const double kM = 6e6 * 0.6 / (1.4 * 0.2);  // constrained modulus of the columns, Pa
@@ -115,7 +117,7 @@ TEST(CoupledThreads, OneAndTwoThreadsGiveIdenticalFields) {
     auto m = build_model(scene_from_json(j, data("scenes/thermoelastic_consolidation.json"), {}));
     RunOptions o;
     o.progress = false;
-    run(*m, o);
+    run_with_references(*m, o);
     pl[k] = m->hydro->pl;
     uy[k] = m->mech->fields().u[1];
     T[k] = m->P().T;
@@ -169,7 +171,7 @@ TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
   RunOptions o;
   o.progress = false;
   o.out_dir = base + "/a";
-  const RunResult ra = run(*a, o);
+  const RunResult ra = run_with_references(*a, o);
   std::vector<std::filesystem::path> ckpts;
   for (const auto& e : std::filesystem::directory_iterator(base + "/a/checkpoints"))
     ckpts.push_back(e.path());
@@ -178,7 +180,7 @@ TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
   auto b = build_model(s);
   o.out_dir = base + "/b";
   o.restart = ckpts.front().string();
-  const RunResult rb = run(*b, o);
+  const RunResult rb = run_with_references(*b, o);
   EXPECT_EQ(ra.steps, rb.steps);
   const std::vector<double> fa = fields(*a), fb = fields(*b);
   ASSERT_EQ(fa.size(), fb.size());
@@ -187,12 +189,12 @@ TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
     if (fa[i] != fb[i]) ++differ, first = std::min(first, i);
   EXPECT_EQ(differ, 0u) << "first at " << first << " of " << fa.size() << ": "
                         << (first < fa.size() ? fa[first] - fb[first] : 0.0);
-  if (ra.summary["hydraulic"].contains("linear_solver")) {  // the counters carry across too
-    EXPECT_EQ(ra.summary["hydraulic"]["linear_solver"]["solves"],
-              rb.summary["hydraulic"]["linear_solver"]["solves"]);
+  if (json::parse(ra.summary)["hydraulic"].contains("linear_solver")) {  // the counters carry across too
+    EXPECT_EQ(json::parse(ra.summary)["hydraulic"]["linear_solver"]["solves"],
+              json::parse(rb.summary)["hydraulic"]["linear_solver"]["solves"]);
   }
   // the automatic time scaling grew before the checkpoint and carries across it
-  EXPECT_GT(ra.summary["coupled"]["time_scaling"]["max"].get<double>(), 1.0);
+  EXPECT_GT(json::parse(ra.summary)["coupled"]["time_scaling"]["max"].get<double>(), 1.0);
   // a corrupted checkpoint is refused with its name
   {
     std::fstream f(ckpts.front(), std::ios::in | std::ios::out | std::ios::binary);
@@ -201,7 +203,7 @@ TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
   }
   auto c = build_model(s);
   o.out_dir = base + "/c";
-  EXPECT_THROW(run(*c, o), InputError);
+  EXPECT_THROW(run_with_references(*c, o), InputError);
 }
 
 // TPI (p^{n-1} in the checkpoint) and implicit water in the undrained split (solver counters)
@@ -248,8 +250,8 @@ TEST(CoupledColumn, HydrostaticColumnStaysAtRest) {
   auto m = build_model(scene_from_json(j, data("scenes/hydrostatic_column.json"), {}));
   RunOptions o;
   o.progress = false;
-  const RunResult r = run(*m, o);
-  EXPECT_GT(r.summary["coupled"]["gravity_loading_steps"].get<long>(), 10);
+  const RunResult r = run_with_references(*m, o);
+  EXPECT_GT(json::parse(r.summary)["coupled"]["gravity_loading_steps"].get<long>(), 10);
   const auto& P = m->P();
   const MechFields& F = m->mech->fields();
   double v_max = 0.0, e_pl = 0.0;

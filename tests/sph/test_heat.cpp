@@ -6,7 +6,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 
 using namespace casmf::sph;
 using nlohmann::json;
@@ -52,7 +54,7 @@ RunResult run_json(const json& j, std::unique_ptr<Model>* keep = nullptr) {
   auto m = build_model(s);
   RunOptions o;
   o.progress = false;
-  RunResult r = run(*m, o);
+  RunResult r = run_with_references(*m, o);
   if (keep) *keep = std::move(m);
   return r;
 }

@@ -11,7 +11,9 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/material.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 
 using namespace casmf::sph;
 using nlohmann::json;
@@ -35,7 +37,7 @@ std::unique_ptr<Model> model(const json& j, double dx) {
 RunResult run_quiet(Model& m) {
   RunOptions ro;
   ro.progress = false;
-  return run(m, ro);
+  return run_with_references(m, ro);
 }
 
 // Largest |pl - gamma_w (H - y)| over the real particles, relative to gamma_w H.
@@ -97,7 +99,7 @@ TEST(Hydraulic, CoarseFreezingColumnMatchesFvAndConservesWater) {
   j["time"]["output_times_s"] = {72000.0, 144000.0};
   auto m = model(j, 0.02);  // the scene's dx over 40 h (dx = 0.04 m misses Si by 0.12)
   const RunResult r = run_quiet(*m);
-  const json& h = r.summary["hydraulic"];
+  const json h = json::parse(r.summary)["hydraulic"];
   ASSERT_EQ(h["reference_errors"].size(), 2u);
   for (const json& e : h["reference_errors"]) {
     EXPECT_LT(e["T_max_abs_K"].get<double>(), 0.25) << e.dump();
@@ -125,7 +127,7 @@ TEST(Hydraulic, ExplicitFreezingColumnConservesWaterExactly) {
   j["time"]["output_times_s"] = {144000.0};
   auto m = model(j, 0.04);
   const RunResult r = run_quiet(*m);
-  const json& h = r.summary["hydraulic"];
+  const json h = json::parse(r.summary)["hydraulic"];
   const double M0 = h["water_mass_initial_kg_per_m"].get<double>();
   const double err = h["mass_balance_error_kg_per_m"].get<double>();
   EXPECT_LT(std::abs(err), 1e-12 * M0) << err;
@@ -233,7 +235,7 @@ TEST(Hydraulic, ImpermeableThawFrontSealsTheFrozenZone) {
     j["time"]["output_times_s"] = {72000.0};
     auto m = model(j, 0.04);
     const RunResult r = run_quiet(*m);
-    return r.summary["hydraulic"]["inflow_kg_per_m"].get<double>();
+    return json::parse(r.summary)["hydraulic"]["inflow_kg_per_m"].get<double>();
   };
   const double open = inflow(false), sealed = inflow(true);
   EXPECT_LT(open, -0.1);  // kg/m expelled through the drained bottom

@@ -8,7 +8,9 @@
 
 #include "casmf/io/input_error.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 #include "test_data.hpp"
 
 using namespace casmf;
@@ -23,7 +25,7 @@ std::unique_ptr<Model> run_json(const json& j, const std::string& rel) {
   auto m = build_model(scene_from_json(j, test::data_path(rel), o));
   RunOptions ro;
   ro.progress = false;
-  run(*m, ro);
+  run_with_references(*m, ro);
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/material.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "test_data.hpp"
 

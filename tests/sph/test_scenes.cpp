@@ -9,7 +9,9 @@
 #include <fstream>
 
 #include "casmf/io/input_error.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 
 using namespace casmf::sph;
 
@@ -24,7 +26,7 @@ RunResult run_scene(const std::string& name, SceneOverrides o = {}) {
   auto m = build_model(load_scene(scene_path(name), o));
   RunOptions ro;
   ro.progress = false;
-  return run(*m, ro);
+  return run_with_references(*m, ro);
 }
 
 double final_e_inf(const RunResult& r) {

@@ -10,7 +10,9 @@
 
 #include "casmf/io/input_error.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
 #include "test_data.hpp"
 
 using namespace casmf;
@@ -119,8 +121,8 @@ TEST(Slope, MacroStepsHoldTheSurfaceAtFiveDegreesAndPondIt) {
   ASSERT_GT(m->n_free_surface, 30u);
   RunOptions ro;
   ro.progress = false;
-  const RunResult r = run(*m, ro);
-  EXPECT_GT(r.coupled.at("gravity_loading_steps").get<long>(), 100);
+  const RunResult r = run_with_references(*m, ro);
+  EXPECT_GT(json::parse(r.summary).at("coupled").at("gravity_loading_steps").get<long>(), 100);
   EXPECT_GE(r.steps, 3);
   const Particles<2>& P = m->P();
   const MechFields& F = m->mech->fields();
@@ -193,7 +195,7 @@ TEST(Slope, ImplicitWaterInTheUndrainedSplitMatchesExplicitWithPhaseChange) {
     auto m = build(j);
     RunOptions ro;
     ro.progress = false;
-    run(*m, ro);
+    run_with_references(*m, ro);
     return m;
   };
   const auto e = run_with("explicit"), i = run_with("implicit");
@@ -235,11 +237,11 @@ TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfac
     auto m = build(j);
     RunOptions ro;
     ro.progress = false;
-    return run(*m, ro);
+    return run_with_references(*m, ro);
   };
   const RunResult cold = run_with(-5.0), thaw = run_with(5.0);
-  const json& qc = cold.coupled.at("quasi_static");
-  const json& qt = thaw.coupled.at("quasi_static");
+  const json qc = json::parse(cold.summary).at("coupled").at("quasi_static");
+  const json qt = json::parse(thaw.summary).at("coupled").at("quasi_static");
   std::printf("quasi-static: frozen %s\n  thawing %s\n", qc.dump().c_str(), qt.dump().c_str());
   EXPECT_EQ(qc.at("unsettled_macro_steps").get<long>(), 0);
   EXPECT_LE(qc.at("relaxation_steps_max").get<long>(), 20);

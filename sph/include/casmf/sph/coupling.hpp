@@ -10,10 +10,6 @@
 #include <optional>
 #include <string>
 
-namespace casmf {
-class JsonReader;
-}
-
 namespace casmf::sph {
 
 struct ConsolidationReferenceSpec {
@@ -66,7 +62,5 @@ struct CouplingSpec {
   std::optional<ConsolidationReferenceSpec> reference;
 };
 
-// Reads r["coupling"] (absent: real time, one mechanical step per macro step).
-std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& r);
 
 }  // namespace casmf::sph

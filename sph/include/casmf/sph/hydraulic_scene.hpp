@@ -7,10 +7,6 @@
 
 #include "casmf/relations/permeability.hpp"
 
-namespace casmf {
-class JsonReader;
-}
-
 namespace casmf::sph {
 
 struct Scene;
@@ -71,7 +67,5 @@ struct HydraulicSpec {
   double head_gamma() const { return elevation_head ? gamma_w() : 0.0; }
 };
 
-// Reads r["hydraulic"] into s.hydraulic (materials and boundaries must have been read).
-void read_hydraulic(const JsonReader& r, Scene& s);
 
 }  // namespace casmf::sph

@@ -21,7 +21,6 @@
 #include <vector>
 
 #include "casmf/integrate.hpp"
-#include "casmf/io/json_reader.hpp"
 #include "casmf/sph/neighbours.hpp"
 #include "casmf/sph/scene.hpp"
 
@@ -107,12 +106,6 @@ struct MechanicalSpec {
   double surcharge = 0.0;
   int surcharge_body = 0;
 };
-
-// The two hooks of scene.cpp. A mechanical-only scene takes its material names (and placeholder
-// heat materials) from mechanical.materials; the rest of "mechanical" is read after the bodies.
-void mechanical_materials(const JsonReader& scene, Scene& s, std::map<std::string, int>& index);
-std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
-    const JsonReader& scene, const Scene& s, const std::map<std::string, int>& index);
 
 // ---- fields and kernels ----
 

@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "casmf/sph/heat_material.hpp"
 #include "casmf/sph/hydraulic_scene.hpp"
 
@@ -127,6 +125,5 @@ struct SceneOverrides {
 
 // Reads and validates; throws casmf::InputError naming the file, key and expectation.
 Scene load_scene(const std::string& path, const SceneOverrides& o = {});
-Scene scene_from_json(const nlohmann::json& j, const std::string& file, const SceneOverrides& o);
 
 }  // namespace casmf::sph

@@ -1,10 +1,11 @@
 // A scene made ready to run (particles, neighbours, pair geometry, the heat kernel), its time
-// step limits, and the two time integrators: explicit (eq. 65 plus the advective limit and a
-// cap on the temperature change) and CVODE for rigid thermal scenes.
+// step limits, and the run through the scene's time loop (docs/sph-map.md: how a macro step
+// flows through the stages). Plain data only: summary.json is built by the output room.
 #pragma once
+#include <cmath>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "casmf/sph/boundary.hpp"
@@ -13,7 +14,6 @@
 #include "casmf/sph/implicit_heat.hpp"
 #include "casmf/sph/neighbours.hpp"
 #include "casmf/sph/operators.hpp"
-#include "casmf/sph/reference.hpp"
 #include "casmf/sph/scene.hpp"
 
 namespace casmf::sph {
@@ -61,12 +61,39 @@ StepLimits step_limits(const Model& m);
 double cap_temperature_change(const Model& m, const std::vector<double>& r, double cap_K,
                               double dt);
 
+struct RunResult;
+
+// An observer of a run: the comparisons with reference solutions (casmf_sph_verification)
+// attach here, so that the solver holds none of them. start: at t = 0 of a run that is not a
+// restart; output and probes: at every output and probe time; finish: after the timed loop, to
+// fill its part of the result and write its files into out_dir (empty: no files).
+class RunMonitor {
+ public:
+  virtual ~RunMonitor() = default;
+  virtual void start(const Model&) {}
+  virtual void output(const Model&, double /*t*/) {}
+  virtual void probes(const Model&, double /*t*/) {}
+  virtual void finish(const Model&, RunResult&, const std::string& /*out_dir*/) {}
+};
+
 struct RunOptions {
   std::string out_dir;            // empty: no files
   bool progress = true;           // progress line on stderr for long runs
   std::vector<std::string> argv;  // for provenance
-  bool figures = false;           // profiles.png by sph/scripts/plot_profiles.py
   std::string restart;            // coupled scenes: continue from this checkpoint
+  std::vector<RunMonitor*> monitors;  // not owned
+};
+
+// What the coupled loop counts and times (summary.json's "coupled").
+struct CoupledStats {
+  long loading_steps = 0, mech_steps = 0, rebuilds = 0;
+  double S_min = INFINITY, S_max = 0.0;
+  std::vector<std::pair<double, double>> S_history;  // (t, S) at every change
+  double t_heat = 0.0, t_water = 0.0, t_mech = 0.0, t_geom = 0.0, t_ckpt = 0.0;
+  long qs_unsettled = 0, qs_steps_max = 0;  // quasi-static relaxation
+  double qs_first_unsettled_t = NAN;
+  double failure_t = NAN, arrest_t = NAN, rate_max = 0.0;  // the failure monitor
+  std::string restarted_from;
 };
 
 struct ProfileError {
@@ -83,8 +110,11 @@ struct RunResult {
   std::vector<ProfileError> errors;
   double max_e_inf = 0.0, max_e_2 = 0.0;
   double energy_initial = 0.0, energy_final = 0.0, energy_boundary = 0.0;  // J per m depth
-  nlohmann::json coupled;  // coupled scenes: step counts, time scaling, time split
-  nlohmann::json summary;
+  CoupledStats coupled;  // coupled scenes: step counts, time scaling, time split, monitors
+  // Sections a monitor adds to summary.json: a JSON pointer ("/hydraulic/reference_errors") and
+  // the section as JSON text.
+  std::vector<std::pair<std::string, std::string>> summary_sections;
+  std::string summary;  // summary.json as text
 };
 
 // Runs the scene to its end time, writing outputs when out_dir is set.
@@ -97,20 +127,5 @@ double total_enthalpy(const Model& m);
 // Shepard-normalised kernel sum over all particles.
 double interpolate(const Model& m, const std::vector<double>& f, double x, double y);
 
-// The reference value at (x, t) for the scene's reference (degC); nan when there is none.
-class Reference {
- public:
-  explicit Reference(const Scene& s, double y);
-  double operator()(double x, double t);
-  double front(double t) const;  // neumann only
-  double front_temperature_C() const;
-
- private:
-  const Scene& s_;
-  std::vector<Piece> init_;
-  Neumann neumann_{};
-  double cached_t_ = -1.0;
-  std::vector<double> fv_;
-};
 
 }  // namespace casmf::sph

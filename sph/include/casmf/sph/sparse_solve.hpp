@@ -4,7 +4,6 @@
 // answer's residual is checked, so a fall-back never hides a bad solve.
 #pragma once
 #include <Eigen/SparseCore>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -23,14 +22,6 @@ struct LinearCounters {
   void unpack(const std::vector<double>& v) {
     solves = long(v[0]), iterations = long(v[1]), ilu_solves = long(v[2]);
     direct_fallbacks = long(v[3]), residual_max = v[4];
-  }
-  // the summary.json form
-  nlohmann::json summary() const {
-    return {{"solves", solves},
-            {"iterations_mean", solves > 0 ? double(iterations) / double(solves) : 0.0},
-            {"incomplete_lu_solves", ilu_solves},
-            {"direct_fallbacks", direct_fallbacks},
-            {"relative_residual_max", residual_max}};
   }
 };
 

@@ -1,4 +1,4 @@
-#include "casmf/sph/hydraulic_reference.hpp"
+#include "casmf/sph/verification/hydraulic_reference.hpp"
 
 #include <algorithm>
 #include <cmath>

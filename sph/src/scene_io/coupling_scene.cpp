@@ -1,5 +1,5 @@
 // The "coupling" object of a coupled scene (docs/sph-scenes.md, "Coupled scenes").
-#include "casmf/io/json_reader.hpp"
+#include "scene_io/readers.hpp"
 #include "casmf/sph/coupling.hpp"
 
 namespace casmf::sph {

@@ -18,7 +18,7 @@
 #include "casmf/sph/checkpoint.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
-#include "integrators.hpp"
+#include "time/integrators.hpp"
 
 namespace casmf::sph {
 
@@ -546,48 +546,18 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
   }
   res.sim_time = ls.t;
   if (W) W->wall_s += t_water;
-  const MechTimers& mt = mech.timers();
-  nlohmann::json hist = nlohmann::json::array();
-  for (const auto& [t, S] : S_history) hist.push_back({{"t_s", t}, {"S", S}});
-  auto num = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
-  res.coupled = {{"macro_steps", res.steps},
-                 {"gravity_loading_steps", loading_steps},
-                 {"restarted_from", o.restart},
-                 {"mechanical_steps", ls.mech_steps},
-                 {"time_scaling", {{"min", S_min}, {"max", S_max}, {"history", hist}}},
-                 {"dt_m_cfl_s", mech.stable_dt()},
-                 {"casmf_apex_resets", mech.apex_resets()},
-                 {"geometry_rebuilds", ls.rebuilds},
-                 {"particles", {{"real", n}, {"solid_total", Nm}}},
-                 {"time_s",
-                  {{"heat", t_heat},
-                   {"water", t_water},
-                   {"mechanics", t_mech},
-                   {"geometry", t_geom},
-                   {"checkpoints", t_ckpt},
-                   {"mechanics_split",
-                    {{"neighbours", mt.neighbours},
-                     {"velocity_gradient", mt.gradient},
-                     {"constitutive", mt.constitutive},
-                     {"momentum", mt.momentum},
-                     {"update", mt.update}}}}}};
-  if (qs)
-    res.coupled["quasi_static"] = {
-        {"eta", qs->eta},
-        {"alpha", qs->alpha},
-        {"v_tol_m_s", qs->v_tol},
-        {"max_steps", qs->max_steps},
-        {"relaxation_steps_mean", ls.steps > 0 ? double(ls.mech_steps) / double(ls.steps) : 0.0},
-        {"relaxation_steps_max", ls.qs_steps_max},
-        {"unsettled_macro_steps", ls.qs_unsettled},
-        {"first_unsettled_s", num(ls.qs_first_unsettled_t)}};
-  if (cs.failure)
-    res.coupled["failure"] = {{"probe", cs.failure->probe},
-                              {"rate_m_s", cs.failure->rate},
-                              {"arrest_rate_m_s", cs.failure->arrest_rate},
-                              {"failure_time_s", num(ls.failure_t)},
-                              {"arrest_time_s", num(ls.arrest_t)},
-                              {"max_rate_m_s", ls.rate_max}};
+  CoupledStats& st = res.coupled;
+  st.loading_steps = loading_steps;
+  st.restarted_from = o.restart;
+  st.mech_steps = ls.mech_steps;
+  st.S_min = S_min, st.S_max = S_max;
+  st.S_history = S_history;
+  st.rebuilds = ls.rebuilds;
+  st.t_heat = t_heat, st.t_water = t_water, st.t_mech = t_mech, st.t_geom = t_geom;
+  st.t_ckpt = t_ckpt;
+  st.qs_unsettled = ls.qs_unsettled, st.qs_steps_max = ls.qs_steps_max;
+  st.qs_first_unsettled_t = ls.qs_first_unsettled_t;
+  st.failure_t = ls.failure_t, st.arrest_t = ls.arrest_t, st.rate_max = ls.rate_max;
 }
 
 }  // namespace casmf::sph

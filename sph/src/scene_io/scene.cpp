@@ -1,11 +1,11 @@
-#include "casmf/sph/scene.hpp"
+#include "casmf/sph/scene_json.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <map>
 
 #include "casmf/io/input_error.hpp"
-#include "casmf/io/json_reader.hpp"
+#include "scene_io/readers.hpp"
 #include "casmf/io/material.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"

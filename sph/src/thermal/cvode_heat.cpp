@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "integrators.hpp"
+#include "time/integrators.hpp"
 
 namespace casmf::sph {
 

@@ -4,7 +4,7 @@
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/mechanics.hpp"
-#include "outputs.hpp"
+#include "output/outputs.hpp"
 
 namespace casmf::sph {
 

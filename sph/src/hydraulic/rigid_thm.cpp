@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "integrators.hpp"
+#include "time/integrators.hpp"
 
 namespace casmf::sph {
 

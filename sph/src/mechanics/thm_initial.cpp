@@ -11,7 +11,7 @@
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/boundary.hpp"
 #include "casmf/sph/mechanics.hpp"
-#include "integrators.hpp"
+#include "time/integrators.hpp"
 
 namespace casmf::sph {
 

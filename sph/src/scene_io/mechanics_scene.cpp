@@ -3,7 +3,7 @@
 
 #include "casmf/io/input_error.hpp"
 #include "casmf/io/material.hpp"
-#include "casmf/sph/mechanics.hpp"
+#include "scene_io/readers.hpp"
 
 namespace casmf::sph {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "casmf/sph/implicit_heat.hpp"
-#include "integrators.hpp"
+#include "time/integrators.hpp"
 
 namespace casmf::sph {
 

@@ -22,6 +22,10 @@ inline void fire_events(double t, long steps, const std::vector<double>& times, 
   progress(t, steps);
 }
 
+// The scene's time loop through the event times.
+void run_time_loop(Model& m, const std::vector<double>& times, const EventFn& on_event,
+                   const ProgressFn& progress, RunResult& res, const RunOptions& o);
+
 void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_event,
                   const ProgressFn& progress, RunResult& res);
 // Rigid thermal-hydraulic scenes: explicit heat, then pore water (explicit or TPI) per step.

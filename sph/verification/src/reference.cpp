@@ -1,4 +1,4 @@
-#include "casmf/sph/reference.hpp"
+#include "casmf/sph/verification/reference.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "casmf/io/json_reader.hpp"
+#include "scene_io/readers.hpp"
 #include "casmf/io/material.hpp"
 #include "casmf/sph/scene.hpp"
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "casmf/io/output.hpp"
-#include "outputs.hpp"
+#include "output/outputs.hpp"
 
 namespace casmf::sph {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "integrators.hpp"
+#include "time/integrators.hpp"
 
 namespace casmf::sph {
 

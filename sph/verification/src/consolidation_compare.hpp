@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "casmf/sph/consolidation_reference.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/sph/simulation.hpp"
 
 namespace casmf::sph {

@@ -1,4 +1,4 @@
-#include "casmf/sph/consolidation_reference.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 
 #include <algorithm>
 #include <cmath>

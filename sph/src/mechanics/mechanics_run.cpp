@@ -7,10 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
-#include "outputs.hpp"
+#include "output/outputs.hpp"
 
 namespace casmf::sph {
 

@@ -1,0 +1,109 @@
+#include "casmf/sph/simulation.hpp"
+
+// The model of a scene: particles, neighbours, pair geometry and the kernels of the active
+// physics; its explicit heat step limits; interpolation and the energy total.
+#include <cmath>
+
+#include "casmf/relations/suction.hpp"
+#include "casmf/sph/mechanics.hpp"
+
+namespace casmf::sph {
+
+std::unique_ptr<Model> build_model(const Scene& s) {
+  auto m = std::make_unique<Model>();
+  m->scene = s;
+  m->h = s.h_ratio * s.dx;
+  m->kernel = CubicSpline<2>(m->h);
+  m->built = build_particles(m->scene);
+  Particles<2>& P = m->P();
+  m->nbr = build_neighbours(P, P.n_real, m->kernel.support());
+  GeometryOptions go;
+  go.corrected = s.corrected;
+  go.max_condition = s.max_condition;
+  m->geom = build_geometry(P, m->nbr, m->kernel, go);
+  if (s.free_surface) {
+    // T-b: prescribed temperature on detected surface particles
+    for (std::size_t i = 0; i < P.n_real; ++i)
+      if (m->geom.shepard[i] < s.free_surface_threshold) {
+        P.fixed_T[i] = 1;
+        P.T[i] = kZeroCelsius + s.free_surface_T_C;
+        ++m->n_free_surface;
+      }
+  }
+  HeatOptions<2> ho;
+  ho.first_order_correction = s.first_order_correction;
+  ho.advection = s.advection;
+  ho.q = s.q;
+  ho.seepage_velocity = s.seepage_velocity;
+  ho.stabilise = s.stabilise;
+  ho.delta0 = s.delta0;
+  ho.h = m->h;
+  ho.dx = s.dx;
+  m->heat =
+      std::make_unique<HeatKernel<2>>(P, m->nbr, m->geom, m->scene.materials, ho, m->built.sources);
+  m->heat->properties();
+  if (s.hydraulic) build_hydraulic(*m);
+  if (s.coupling) build_coupled(*m);
+  return m;
+}
+
+Model::~Model() = default;
+
+StepLimits step_limits(const Model& m) {
+  StepLimits L;
+  const auto& P = m.P();
+  const double h2 = m.h * m.h;
+  double band = INFINITY;
+  for (const HeatMaterial& hm : m.scene.materials) band = std::min(band, hm.band_K());
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    if (P.fixed_T[i]) continue;
+    const double C = m.heat->C_eff[i];
+    L.heat = std::min(L.heat, h2 * C / P.lambda[i]);
+    if (m.scene.advection) {
+      const auto w = m.heat->w(i);
+      const double wn = std::hypot(w[0], w[1]);
+      if (wn > 0) L.advection = std::min(L.advection, m.h * C / wn);
+    }
+  }
+  L.heat *= m.scene.cfl;
+  L.advection *= m.scene.cfl;
+  L.dt = std::min(L.heat, L.advection);
+  L.binding = L.advection < L.heat ? "advection" : "heat";
+  L.max_dT_K = m.scene.max_dT_K > 0.0 ? m.scene.max_dT_K : 0.25 * band;
+  return L;
+}
+
+double cap_temperature_change(const Model& m, const std::vector<double>& r, double cap_K,
+                              double dt) {
+  if (!std::isfinite(cap_K)) return dt;
+  const auto& P = m.P();
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / m.heat->C_app[i]);
+  return rmax > 0.0 ? std::min(dt, cap_K / rmax) : dt;
+}
+
+double interpolate(const Model& m, const std::vector<double>& f, double x, double y) {
+  const auto& P = m.P();
+  const double tol2 = 1e-12 * m.scene.dx * m.scene.dx, r2max = 4.0 * m.h * m.h;
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double dx = P.x[0][i] - x, dy = P.x[1][i] - y, d2 = dx * dx + dy * dy;
+    if (d2 < tol2 && P.kind[i] == Kind::real) return f[i];
+    if (d2 >= r2max) continue;
+    const double w = P.V[i] * m.kernel.W(std::sqrt(d2));
+    num += w * f[i];
+    den += w;
+  }
+  return den > 0 ? num / den : NAN;
+}
+
+double total_enthalpy(const Model& m) {
+  const auto& P = m.P();
+  double e = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i)
+    e += P.V[i] * m.scene.materials[P.material[i]].enthalpy(P.T[i]);
+  return e;
+}
+
+}  // namespace casmf::sph
