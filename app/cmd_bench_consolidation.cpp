@@ -17,10 +17,10 @@
 #include <sstream>
 
 #include "casmf/io/output.hpp"
-#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/io/plot.hpp"
 #include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/sph/verification/profile_reference.hpp"
 #include "cli.hpp"
 #include "coupled_split.hpp"
@@ -190,7 +190,8 @@ int bench_consolidation(const std::vector<std::string>& argv) {
   std::printf("written %s (%.0f s in all)\n", csv_path.c_str(), total);
 
   const std::string png = (fs::path(out) / "work_precision.png").string();
-  if (run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_consolidation_bench.py", {csv_path, png}))
+  if (run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_consolidation_bench.py",
+               {csv_path, png}))
     std::printf("written %s\n", png.c_str());
   return 0;
 }

@@ -13,8 +13,8 @@
 
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/output.hpp"
-#include "casmf/sph/coupling.hpp"
 #include "casmf/io/plot.hpp"
+#include "casmf/sph/coupling.hpp"
 #include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "cli.hpp"

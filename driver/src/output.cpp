@@ -9,7 +9,6 @@
 
 namespace casmf::driver {
 
-
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   return run_plot(std::string(CASMF_DRIVER_SCRIPTS_DIR) + "/" + script, args);
 }

@@ -14,11 +14,11 @@
 #include <unistd.h>
 
 #include "casmf/io/input_error.hpp"
-#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/scene_json.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/sph/verification/profile_reference.hpp"
 #include "test_data.hpp"
 
@@ -189,7 +189,8 @@ TEST_P(CoupledRestart, ContinuesBitForBitFromACheckpoint) {
     if (fa[i] != fb[i]) ++differ, first = std::min(first, i);
   EXPECT_EQ(differ, 0u) << "first at " << first << " of " << fa.size() << ": "
                         << (first < fa.size() ? fa[first] - fb[first] : 0.0);
-  if (json::parse(ra.summary)["hydraulic"].contains("linear_solver")) {  // the counters carry across too
+  if (json::parse(ra.summary)["hydraulic"].contains(
+          "linear_solver")) {  // the counters carry across too
     EXPECT_EQ(json::parse(ra.summary)["hydraulic"]["linear_solver"]["solves"],
               json::parse(rb.summary)["hydraulic"]["linear_solver"]["solves"]);
   }

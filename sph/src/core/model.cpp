@@ -1,7 +1,7 @@
-#include "casmf/sph/simulation.hpp"
-
 // The model of a scene: particles, neighbours, pair geometry and the kernels of the active
 // physics; its explicit heat step limits; interpolation and the energy total.
+#include "casmf/sph/simulation.hpp"
+
 #include <cmath>
 
 #include "casmf/relations/suction.hpp"
@@ -71,16 +71,6 @@ StepLimits step_limits(const Model& m) {
   L.binding = L.advection < L.heat ? "advection" : "heat";
   L.max_dT_K = m.scene.max_dT_K > 0.0 ? m.scene.max_dT_K : 0.25 * band;
   return L;
-}
-
-double cap_temperature_change(const Model& m, const std::vector<double>& r, double cap_K,
-                              double dt) {
-  if (!std::isfinite(cap_K)) return dt;
-  const auto& P = m.P();
-  double rmax = 0.0;
-  for (std::size_t i = 0; i < P.n_real; ++i)
-    if (!P.fixed_T[i]) rmax = std::max(rmax, std::abs(r[i]) / m.heat->C_app[i]);
-  return rmax > 0.0 ? std::min(dt, cap_K / rmax) : dt;
 }
 
 double interpolate(const Model& m, const std::vector<double>& f, double x, double y) {

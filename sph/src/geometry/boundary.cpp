@@ -46,12 +46,12 @@ double initial_T_C(const Scene& s, double x, double y) {
   return T;
 }
 
-BuiltParticles build_particles(const Scene& s) {
-  BuiltParticles B;
-  Particles<2>& P = B.P;
-  P.allocate_thermal();
-  const double dx = s.dx, vol = dx * dx, h = s.h_ratio * dx, reach = 2.0 * h;
-  std::vector<int> body_of;
+namespace {
+
+// The real particles of every body on the dx lattice (polygons: the cells whose centre is
+// inside), with their layer's material and the initial temperature.
+void add_body_particles(const Scene& s, Particles<2>& P, std::vector<int>& body_of) {
+  const double dx = s.dx, vol = dx * dx;
   for (std::size_t b = 0; b < s.bodies.size(); ++b) {
     const BodySpec& body = s.bodies[b];
     const long nx = std::lround((body.box[2] - body.box[0]) / dx);
@@ -73,9 +73,13 @@ BuiltParticles build_particles(const Scene& s) {
         body_of.push_back(int(b));
       }
   }
-  P.n_real = P.size();
+}
+
+// Dummy layers on prescribed-temperature faces, along the face and past its corners.
+void add_dummy_layers(const Scene& s, BuiltParticles& B, std::vector<int>& body_of) {
+  Particles<2>& P = B.P;
+  const double dx = s.dx, vol = dx * dx, h = s.h_ratio * dx, reach = 2.0 * h;
   const int layers = int(std::ceil(reach / dx - 1e-9));
-  // dummy layers on prescribed-temperature faces, along the face and past its corners
   for (const BoundarySpec& bc : s.boundaries) {
     if (bc.type != BoundarySpec::Type::temperature || !bc.dummy_layers) continue;
     const BodySpec& body = s.bodies[bc.body];
@@ -108,9 +112,14 @@ BuiltParticles build_particles(const Scene& s) {
         ++B.n_dummy;
       }
   }
-  // Mirror planes: every particle of the body within reach of a plane (real, dummy, earlier
-  // mirrors) is reflected; rounds repeat until nothing new appears, which fills corners and
-  // strips narrower than the kernel support. Positions are deduplicated on a quarter lattice.
+}
+
+// Mirror planes: every particle of the body within reach of a plane (real, dummy, earlier
+// mirrors) is reflected; rounds repeat until nothing new appears, which fills corners and
+// strips narrower than the kernel support. Positions are deduplicated on a quarter lattice.
+void add_mirrors(const Scene& s, BuiltParticles& B, std::vector<int>& body_of) {
+  Particles<2>& P = B.P;
+  const double dx = s.dx, h = s.h_ratio * dx, reach = 2.0 * h;
   std::set<std::pair<long long, long long>> taken;
   auto key = [&](double x, double y) {
     return std::make_pair(std::llround(4.0 * x / dx), std::llround(4.0 * y / dx));
@@ -155,6 +164,12 @@ BuiltParticles build_particles(const Scene& s) {
     }
     if (!added) break;
   }
+}
+
+// The face sources of flux and Robin boundaries: the real particles within dx of the face.
+void add_face_sources(const Scene& s, BuiltParticles& B, const std::vector<int>& body_of) {
+  const Particles<2>& P = B.P;
+  const double dx = s.dx;
   for (const BoundarySpec& bc : s.boundaries) {
     const BodySpec& body = s.bodies[bc.body];
     const int axis = (bc.side == Side::x_min || bc.side == Side::x_max) ? 0 : 1;
@@ -176,6 +191,20 @@ BuiltParticles build_particles(const Scene& s) {
       }
     }
   }
+}
+
+}  // namespace
+
+BuiltParticles build_particles(const Scene& s) {
+  BuiltParticles B;
+  Particles<2>& P = B.P;
+  P.allocate_thermal();
+  std::vector<int> body_of;
+  add_body_particles(s, P, body_of);
+  P.n_real = P.size();
+  add_dummy_layers(s, B, body_of);
+  add_mirrors(s, B, body_of);
+  add_face_sources(s, B, body_of);
   return B;
 }
 

@@ -222,7 +222,7 @@ void HydraulicKernel::shepard() {
   }
   for (std::size_t i = 0; i < n; ++i) pl[i] = work_[i];
   apply_mirrors(pl);
-  pl_prev = pl;  // design page: p^{n-1} = p^n after every filtering
+  pl_prev = pl;  // docs/sph-model.md section 6.5: p^{n-1} = p^n after every filtering
 }
 
 double HydraulicKernel::water_mass(const std::vector<double>& Sr) const {

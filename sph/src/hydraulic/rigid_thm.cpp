@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "casmf/sph/step_plan.hpp"
 #include "time/integrators.hpp"
+#include "time/steps.hpp"
 
 namespace casmf::sph {
 
@@ -76,45 +78,26 @@ void build_hydraulic(Model& m) {
 
 void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on_event,
                    const ProgressFn& progress, RunResult& res) {
-  auto& P = m.P();
   HeatKernel<2>& H = *m.heat;
   HydraulicKernel& W = *m.hydro;
   const HydraulicSpec& hs = *m.scene.hydraulic;
-  const std::size_t n = P.n_real;
-  const std::string& wint = hs.integrator;
-  std::vector<double> r, Sr_old;
-  std::vector<std::uint8_t> frozen_old;
+  std::vector<double> r;
+  PhaseBefore before;
   double t = 0.0;
   std::size_t k = 0;
   H.properties();
-  W.update_state(P.T, H.Sr);
+  W.update_state(m.P().T, H.Sr);
   W.mass0 = W.water_mass(H.Sr);
   while (k < times.size()) {
     H.rate(r);
     ++res.rhs_evals;
-    const StepLimits L = step_limits(m);
-    double dt = cap_temperature_change(m, r, L.max_dT_K, L.dt);
-    if (wint == "explicit") dt = std::min(dt, W.explicit_limit(m.h));
-    if (hs.dt_max > 0.0) dt = std::min(dt, hs.dt_max);
-    bool land = false;
-    if (t + dt >= times[k] - 1e-12 * times[k]) {
-      dt = times[k] - t;
-      land = true;
-    }
-    Sr_old = H.Sr;
-    frozen_old = W.frozen;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!P.fixed_T[i]) P.T[i] += dt * r[i] / H.C_app[i];
-    H.properties();
-    W.update_state(P.T, H.Sr);
-    W.set_phase_change(Sr_old, H.Sr, frozen_old, dt);
+    double dt = plan_step(m, r, 1.0).dt;
+    const bool land = land_on_event(t, times[k], dt);
+    before.take(m);
+    explicit_heat_euler(m, r, dt);
+    heat_to_water(m, before, dt);
     const auto w0 = std::chrono::steady_clock::now();
-    if (wint == "tpi")
-      W.tpi_step(dt);
-    else if (wint == "implicit")
-      W.implicit_step(dt);
-    else
-      W.explicit_step(dt);
+    water_step(m, dt);
     W.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     ++res.steps;
     if (hs.shepard_every > 0 && res.steps % hs.shepard_every == 0) W.shepard();

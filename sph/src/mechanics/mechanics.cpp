@@ -1,5 +1,6 @@
 // Mechanical fields, kernels and the leap-frog step (mechanics.hpp).
 #include "casmf/sph/mechanics.hpp"
+#include "mechanics/solid_setup.hpp"
 
 #include <omp.h>
 
@@ -62,174 +63,13 @@ std::string dump_state(std::size_t i, const Particles<2>& P, const MaterialState
 Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
   Particles<2>& P = m.P();
   const Scene& s = m.scene;
-  const double dx = s.dx, vol = dx * dx;
+  const double dx = s.dx;
   const std::size_t n_body = P.size();
   std::vector<int> body(n_body);
   for (std::size_t i = 0; i < n_body; ++i) body[i] = body_of(s, P.x[0][i], P.x[1][i]);
-  F_.mode.assign(n_body, MechMode::free);
-  F_.partner.assign(n_body, -1);
-  F_.normal.assign(n_body, {0.0, 0.0});
-  auto exists = [&](double x, double y) {
-    for (std::size_t j = n_body; j < P.size(); ++j)
-      if (std::abs(P.x[0][j] - x) < 1e-9 * dx && std::abs(P.x[1][j] - y) < 1e-9 * dx) return true;
-    return false;
-  };
-  auto add = [&](double x, double y, int mat, MechMode mode, std::array<double, 2> n, int b) {
-    if (exists(x, y)) return;
-    P.add({x, y}, vol, Kind::dummy, -1, mat);
-    F_.mode.push_back(mode);
-    F_.partner.push_back(-1);
-    F_.normal.push_back(n);
-    body.push_back(b);
-  };
-  // driven rings (or whole bodies)
-  for (const DrivenSpec& d : spec_.driven) {
-    const auto& bx = s.bodies[d.body].box;
-    const int mat = s.bodies[d.body].material;
-    if (d.whole_body) {
-      for (std::size_t i = 0; i < n_body; ++i)
-        if (body[i] == d.body) F_.mode[i] = MechMode::driven;
-      continue;
-    }
-    const long nx = std::lround((bx[2] - bx[0]) / dx), ny = std::lround((bx[3] - bx[1]) / dx);
-    for (long iy = -d.layers; iy < ny + d.layers; ++iy)
-      for (long ix = -d.layers; ix < nx + d.layers; ++ix) {
-        if (ix >= 0 && ix < nx && iy >= 0 && iy < ny) continue;
-        add(bx[0] + (ix + 0.5) * dx, bx[1] + (iy + 0.5) * dx, mat, MechMode::driven, {0, 0},
-            d.body);
-      }
-  }
-  // walls: along the side and past its corners; on a polygon body, along the part of its
-  // bounding-box side that the polygon touches (its particles within dx of the side)
-  for (const WallSpec& w : spec_.walls) {
-    const auto& bx = s.bodies[w.body].box;
-    const int mat = s.bodies[w.body].material;
-    const MechMode mode =
-        w.type == WallSpec::Type::no_slip ? MechMode::no_slip : MechMode::free_slip;
-    const bool along_x = w.side == Side::y_min || w.side == Side::y_max;
-    double a0 = along_x ? bx[0] : bx[1];
-    long n = std::lround((along_x ? bx[2] - bx[0] : bx[3] - bx[1]) / dx);
-    if (s.bodies[w.body].polygon) {
-      const int ax = along_x ? 1 : 0;  // the axis normal to the side
-      const double plane = w.side == Side::x_min   ? bx[0]
-                           : w.side == Side::x_max ? bx[2]
-                           : w.side == Side::y_min ? bx[1]
-                                                   : bx[3];
-      double lo = INFINITY, hi = -INFINITY;
-      for (std::size_t i = 0; i < n_body; ++i)
-        if (body[i] == w.body && std::abs(P.x[ax][i] - plane) < dx) {
-          lo = std::min(lo, P.x[1 - ax][i]);
-          hi = std::max(hi, P.x[1 - ax][i]);
-        }
-      if (!(hi >= lo))
-        throw std::runtime_error(s.file + ": mechanical.walls: body \"" + s.bodies[w.body].name +
-                                 "\" has no particle within dx of its side");
-      a0 = lo - 0.5 * dx;
-      n = std::lround((hi - lo) / dx) + 1;
-    }
-    for (int k = 0; k < w.layers; ++k)
-      for (long t = -w.layers; t < n + w.layers; ++t) {
-        const double a = a0 + (t + 0.5) * dx;
-        double x = 0, y = 0;
-        std::array<double, 2> nrm{};
-        switch (w.side) {
-          case Side::y_min:
-            x = a, y = bx[1] - (k + 0.5) * dx, nrm = {0, -1};
-            break;
-          case Side::y_max:
-            x = a, y = bx[3] + (k + 0.5) * dx, nrm = {0, 1};
-            break;
-          case Side::x_min:
-            x = bx[0] - (k + 0.5) * dx, y = a, nrm = {-1, 0};
-            break;
-          case Side::x_max:
-            x = bx[2] + (k + 0.5) * dx, y = a, nrm = {1, 0};
-            break;
-        }
-        add(x, y, mat, mode, nrm, w.body);
-      }
-  }
-  if (spec_.surcharge != 0.0) {  // load layers above the top, within the body's width
-    const auto& bx = s.bodies[spec_.surcharge_body].box;
-    const long n = std::lround((bx[2] - bx[0]) / dx);
-    for (int k = 0; k < 3; ++k)
-      for (long t = 0; t < n; ++t)
-        add(bx[0] + (t + 0.5) * dx, bx[3] + (k + 0.5) * dx, s.bodies[spec_.surcharge_body].material,
-            MechMode::load, {0, 1}, spec_.surcharge_body);
-  }
+  add_solid_particles(P, F_, body, s, spec_);
+  initial_solid_fields(P, F_, body, s, spec_);
   const std::size_t N = P.size();
-  // the load prescription also holds for wall particles above the loaded top (the corners):
-  // copying the corner particle's vertical stress there feeds it back onto the particle and
-  // grows an instability at the corners (measured)
-  F_.loaded.assign(N, 0);
-  if (spec_.surcharge != 0.0) {
-    const auto& bx = s.bodies[spec_.surcharge_body].box;
-    for (std::size_t i = n_body; i < N; ++i)
-      if (F_.mode[i] == MechMode::load || P.x[1][i] > bx[3]) F_.loaded[i] = 1;
-  }
-  // wall and load partners: the nearest body particle
-  for (std::size_t i = n_body; i < N; ++i) {
-    if (F_.mode[i] != MechMode::no_slip && F_.mode[i] != MechMode::free_slip &&
-        F_.mode[i] != MechMode::load)
-      continue;
-    double best = INFINITY;
-    for (std::size_t j = 0; j < n_body; ++j) {
-      const double d = std::hypot(P.x[0][j] - P.x[0][i], P.x[1][j] - P.x[1][i]);
-      if (d < best - 1e-12 * dx) best = d, F_.partner[i] = std::int32_t(j);
-    }
-  }
-  // fields
-  for (int c = 0; c < 2; ++c) {
-    F_.v[c].assign(N, 0.0);
-    F_.a[c].assign(N, 0.0);
-    F_.u[c].assign(N, 0.0);
-  }
-  F_.m.resize(N);
-  F_.rho.resize(N);
-  F_.state.resize(N);
-  F_.si.assign(N, 0.0);
-  F_.div_v.assign(N, 0.0);
-  F_.pl.assign(N, 0.0);
-  F_.ev_acc.assign(N, 0.0);
-  F_.Sr.assign(N, 1.0);
-  F_.status.assign(N, 0);
-  for (std::size_t i = 0; i < N; ++i) {
-    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
-    const MechInitialSpec& I = spec_.initial[body[i]];
-    F_.rho[i] = mm.rho;
-    F_.m[i] = mm.rho * P.V[i];
-    F_.v[0][i] = I.v[0];
-    F_.v[1][i] = I.v[1];
-    // thermal scenes: the suction follows the temperature (the library's relation)
-    const bool si_of_T =
-        s.thermal && P.thermal() && i < P.n_real && mm.type == MechMaterialSpec::Type::casmf;
-    F_.si[i] = si_of_T ? mm.model->suction(P.T[i]) : I.si;
-    Vec6 sig = Vec6::Zero();
-    sig.head<3>().setConstant(-I.p_star);
-    if (mm.type == MechMaterialSpec::Type::casmf) {
-      double p0 = !std::isnan(I.p0) ? I.p0 : !std::isnan(mm.p0) ? mm.p0 : mm.OCR * I.p_star;
-      const double s0 = std::max(!std::isnan(I.s0) ? I.s0 : mm.s0, F_.si[i]);
-      const double e0 = !std::isnan(I.e0) ? I.e0 : mm.e0;
-      if (std::isnan(p0) || std::isnan(s0) || std::isnan(e0))
-        throw std::runtime_error(s.file +
-                                 ": mechanical.initial: give p0_Pa, s0_Pa and e0 (the "
-                                 "material file has no initial_state for them)");
-      F_.state[i] = mm.model->initial_state(sig, p0, s0, e0, F_.si[i]);
-      F_.Sr[i] = mm.model->saturation(F_.si[i]);
-    } else {
-      F_.state[i].sig = sig;
-    }
-  }
-  for (const DrivenSpec& d : spec_.driven) {
-    for (std::size_t i = 0; i < N; ++i) {
-      if (body[i] != d.body) continue;
-      if (F_.mode[i] != MechMode::driven && !(d.initialise_body && F_.mode[i] == MechMode::free))
-        continue;
-      const double rx = P.x[0][i] - d.origin[0], ry = P.x[1][i] - d.origin[1];
-      F_.v[0][i] = d.v0[0] + d.G[0] * rx + d.G[1] * ry;
-      F_.v[1][i] = d.v0[1] + d.G[2] * rx + d.G[3] * ry;
-    }
-  }
   // wave speed: elastic P-wave modulus, or the casm-f tangent (refreshed in the run)
   const CubicSpline<2>& K = m_.kernel;
   W_dx_ = K.W(dx);
@@ -466,7 +306,7 @@ void Mechanics::copy_partner_stress() {
   }
 }
 
-// Momentum in mass form (design page section 4) for the free particles.
+// Momentum in mass form (docs/sph-model.md section 7.1) for the free particles.
 void Mechanics::momentum() {
   const double t0 = omp_get_wtime();
   const Particles<2>& P = m_.P();

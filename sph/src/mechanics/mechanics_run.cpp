@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
@@ -51,13 +51,10 @@ std::string vtu_text(const Model& m, const Mechanics& mech) {
   return o.str();
 }
 
-}  // namespace
-
-MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress) {
+// Probes follow the particle nearest to their point at t = 0 (free particles only).
+std::vector<std::size_t> probe_particles(const Model& m, const Mechanics& mech) {
   const Scene& s = m.scene;
-  Mechanics mech(m);
   const auto& P = m.P();
-  // probes follow the particle nearest to their point at t = 0 (free particles only)
   std::vector<std::size_t> probe_i;
   for (const ProbeSpec& p : s.probes) {
     double best = INFINITY;
@@ -69,6 +66,50 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
     }
     probe_i.push_back(bi);
   }
+  return probe_i;
+}
+
+// probes.csv, particles.pvd and summary.json of a mechanical run.
+void write_outputs(const Model& m, const MechRunResult& res, const std::string& out_dir,
+                   const std::string& probes,
+                   const std::vector<std::pair<double, std::string>>& vtus, double dt_cfl) {
+  const Scene& s = m.scene;
+  const auto& P = m.P();
+  write_file(out_dir, "probes.csv", probes);
+  std::ostringstream pvd;
+  pvd.precision(12);
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+         "<Collection>\n";
+  for (const auto& [time, file] : vtus)
+    pvd << "<DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << file << "\"/>\n";
+  pvd << "</Collection>\n</VTKFile>\n";
+  if (!vtus.empty()) write_file(out_dir, "particles.pvd", pvd.str());
+  nlohmann::json j;
+  j["scene"] = s.name;
+  j["physics"] = "mechanical";
+  j["particles"] = P.size();
+  j["steps"] = res.steps;
+  j["gravity_loading_steps"] = res.loading_steps;
+  j["dt_cfl_initial_s"] = dt_cfl;
+  j["wall_s"] = res.wall_s;
+  j["threads"] = omp_get_max_threads();
+  j["neighbour_rebuilds"] = res.timers.rebuilds;
+  j["time_s"] = {{"neighbours", res.timers.neighbours},
+                 {"velocity_gradient", res.timers.gradient},
+                 {"constitutive", res.timers.constitutive},
+                 {"momentum", res.timers.momentum},
+                 {"update", res.timers.update}};
+  j["pore_pressure"] = "not joined: sigma = sigma* (pl = 0)";
+  write_file(out_dir, "summary.json", j.dump(2) + "\n");
+}
+
+}  // namespace
+
+MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress) {
+  const Scene& s = m.scene;
+  Mechanics mech(m);
+  const auto& P = m.P();
+  const std::vector<std::size_t> probe_i = probe_particles(m, mech);
   MechRunResult res;
   if (s.mechanical->gravity_loading) res.loading_steps = mech.gravity_loading();
   std::ostringstream probes;
@@ -131,34 +172,7 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
   res.sim_time = t;
   res.timers = mech.timers();
   res.particles = P.size();
-  if (!out_dir.empty()) {
-    write_file(out_dir, "probes.csv", probes.str());
-    std::ostringstream pvd;
-    pvd.precision(12);
-    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
-           "<Collection>\n";
-    for (const auto& [time, file] : vtus)
-      pvd << "<DataSet timestep=\"" << time << "\" part=\"0\" file=\"" << file << "\"/>\n";
-    pvd << "</Collection>\n</VTKFile>\n";
-    if (!vtus.empty()) write_file(out_dir, "particles.pvd", pvd.str());
-    nlohmann::json j;
-    j["scene"] = s.name;
-    j["physics"] = "mechanical";
-    j["particles"] = P.size();
-    j["steps"] = res.steps;
-    j["gravity_loading_steps"] = res.loading_steps;
-    j["dt_cfl_initial_s"] = dt_cfl;
-    j["wall_s"] = res.wall_s;
-    j["threads"] = omp_get_max_threads();
-    j["neighbour_rebuilds"] = res.timers.rebuilds;
-    j["time_s"] = {{"neighbours", res.timers.neighbours},
-                   {"velocity_gradient", res.timers.gradient},
-                   {"constitutive", res.timers.constitutive},
-                   {"momentum", res.timers.momentum},
-                   {"update", res.timers.update}};
-    j["pore_pressure"] = "not joined: sigma = sigma* (pl = 0)";
-    write_file(out_dir, "summary.json", j.dump(2) + "\n");
-  }
+  if (!out_dir.empty()) write_outputs(m, res, out_dir, probes.str(), vtus, dt_cfl);
   return res;
 }
 

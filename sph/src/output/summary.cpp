@@ -19,14 +19,16 @@ json linear_summary(const LinearCounters& c) {
 
 namespace {
 
-json num(double x) { return std::isnan(x) ? json() : json(x); }
+json num(double x) {
+  return std::isnan(x) ? json() : json(x);
+}
 
 json heat_section(const Model& m, const RunResult& res, json& j) {
   const Scene& s = m.scene;
-  j["integrator"] = s.integrator;
-  if (s.integrator == "cvode")
+  j["integrator"] = name(s.integrator);
+  if (s.integrator == HeatIntegrator::cvode)
     j["cvode"] = {{"rtol", s.rtol}, {"atol_K", s.atol_K}, {"rhs_evaluations", res.rhs_evals}};
-  if (s.integrator == "implicit") {
+  if (s.integrator == HeatIntegrator::implicit) {
     const ImplicitHeatCounters& c = m.heat_implicit;
     j["implicit_heat"] = {
         {"dt_s", m.mech ? json("the macro step") : json(s.dt_s)},
@@ -45,7 +47,7 @@ json hydraulic_section(const Model& m) {
   const Scene& s = m.scene;
   const HydraulicKernel& W = *m.hydro;
   const double M1 = W.water_mass(m.heat->Sr), Min = W.inflow_volume * s.materials[0].props.rho_l;
-  json h = {{"integrator", s.hydraulic->integrator},
+  json h = {{"integrator", name(s.hydraulic->integrator)},
             {"sweeps", W.sweeps_done},
             {"kernel_wall_s", W.wall_s},
             {"particle_sweeps_per_second",
@@ -54,7 +56,8 @@ json hydraulic_section(const Model& m) {
             {"water_mass_final_kg_per_m", M1},
             {"inflow_kg_per_m", Min},
             {"mass_balance_error_kg_per_m", M1 - W.mass0 - Min}};
-  if (s.hydraulic->integrator == "implicit") h["linear_solver"] = linear_summary(W.linear);
+  if (s.hydraulic->integrator == WaterIntegrator::implicit)
+    h["linear_solver"] = linear_summary(W.linear);
   return h;
 }
 

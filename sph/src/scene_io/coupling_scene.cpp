@@ -1,8 +1,70 @@
 // The "coupling" object of a coupled scene (docs/sph-scenes.md, "Coupled scenes").
-#include "scene_io/readers.hpp"
 #include "casmf/sph/coupling.hpp"
+#include "scene_io/readers.hpp"
 
 namespace casmf::sph {
+
+namespace {
+
+// coupling.quasi_static (r: the coupling object, whose time-scaling keys it excludes).
+QuasiStatic read_quasi_static(const JsonReader& r) {
+  const JsonReader q = r.object("quasi_static");
+  q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps"});
+  QuasiStatic qs;
+  qs.eta = q.number("eta", "the relaxation's viscous damping factor eta_d (-)", qs.eta);
+  if (!(qs.eta >= 0.0 && qs.eta <= 1.0)) q.fail("eta", "expected 0 <= eta_d <= 1 (-)");
+  qs.alpha = q.number("alpha", "the relaxation's local damping (-)", qs.alpha);
+  if (!(qs.alpha >= 0.0 && qs.alpha < 1.0)) q.fail("alpha", "expected 0 <= alpha < 1 (-)");
+  if (qs.eta == 0.0 && qs.alpha == 0.0) q.fail("alpha", "expected some damping (alpha or eta)");
+  qs.v_tol = q.number("v_tol_m_s", "the speed below which the solid has settled (m/s)", qs.v_tol);
+  if (!(qs.v_tol > 0.0)) q.fail("v_tol_m_s", "expected > 0 (m/s)");
+  qs.min_steps = q.integer("min_steps", "the fewest relaxation steps per macro step", 10);
+  qs.max_steps = q.integer("max_steps", "the most relaxation steps per macro step", 5000);
+  if (!(qs.min_steps >= 1 && qs.max_steps >= qs.min_steps))
+    q.fail("max_steps", "expected 1 <= min_steps <= max_steps");
+  for (const char* k :
+       {"adaptive_scaling", "time_scaling_max", "time_scaling_min", "mechanical_steps"})
+    if (r.has(k))
+      r.fail(k, "not with quasi_static (no time scaling: the relaxation sets the steps)");
+  if (!r.has("dt_h_max_s"))
+    r.fail("dt_h_max_s", "missing: quasi_static steps by the macro step dt_h_max_s (s)");
+  return qs;
+}
+
+// coupling.failure: the probe and its failure and arrest rates.
+FailureMonitor read_failure(const JsonReader& f) {
+  f.only({"probe", "rate_m_s", "arrest_rate_m_s"});
+  FailureMonitor fm;
+  if (!f.has("probe")) f.fail("probe", "missing: expected the name of a probe");
+  fm.probe = f.string("probe", "the name of a probe");
+  if (!f.has("rate_m_s"))
+    f.fail("rate_m_s", "missing: expected the failure displacement rate (m/s)");
+  fm.rate = f.number("rate_m_s", "the failure displacement rate (m/s)");
+  fm.arrest_rate = f.number("arrest_rate_m_s", "the arrest displacement rate (m/s)", fm.rate / 10);
+  if (!(fm.rate > 0.0 && fm.arrest_rate > 0.0 && fm.arrest_rate <= fm.rate))
+    f.fail("rate_m_s", "expected 0 < arrest_rate_m_s <= rate_m_s (m/s)");
+  return fm;
+}
+
+// coupling.reference: the closed form a consolidation column is compared with.
+ConsolidationReferenceSpec read_reference(const JsonReader& f) {
+  f.only({"type", "profile", "scale_pl_Pa", "scale_u_m", "scale_T_K"});
+  ConsolidationReferenceSpec s;
+  s.type = f.string("type", "\"terzaghi\" or \"thermoelastic_consolidation\"");
+  if (s.type != "terzaghi" && s.type != "thermoelastic_consolidation")
+    f.fail("type",
+           "expected \"terzaghi\" or \"thermoelastic_consolidation\", got \"" + s.type + "\"");
+  if (!f.has("profile")) f.fail("profile", "missing: expected the name of a profile");
+  s.profile = f.string("profile", "the name of a profile");
+  s.scale_pl_Pa = f.number("scale_pl_Pa", "the pore-pressure error scale (Pa)", 0.0);
+  s.scale_u_m = f.number("scale_u_m", "the displacement error scale (m)", 0.0);
+  s.scale_T_K = f.number("scale_T_K", "the temperature error scale (K)", 0.0);
+  for (const char* k : {"scale_pl_Pa", "scale_u_m", "scale_T_K"})
+    if (f.has(k) && !(f.number(k, "a scale") > 0.0)) f.fail(k, "expected a scale > 0");
+  return s;
+}
+
+}  // namespace
 
 std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
   auto c = std::make_shared<CouplingSpec>();
@@ -38,67 +100,15 @@ std::shared_ptr<const CouplingSpec> read_coupling(const JsonReader& scene) {
     c->adaptive.quiet_steps = a.integer("quiet_steps", "macro steps of a quiet spell", 20);
     if (c->adaptive.quiet_steps < 1) a.fail("quiet_steps", "expected >= 1");
   }
-  if (r.has("quasi_static")) {
-    const JsonReader q = r.object("quasi_static");
-    q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps"});
-    QuasiStatic qs;
-    qs.eta = q.number("eta", "the relaxation's viscous damping factor eta_d (-)", qs.eta);
-    if (!(qs.eta >= 0.0 && qs.eta <= 1.0)) q.fail("eta", "expected 0 <= eta_d <= 1 (-)");
-    qs.alpha = q.number("alpha", "the relaxation's local damping (-)", qs.alpha);
-    if (!(qs.alpha >= 0.0 && qs.alpha < 1.0)) q.fail("alpha", "expected 0 <= alpha < 1 (-)");
-    if (qs.eta == 0.0 && qs.alpha == 0.0) q.fail("alpha", "expected some damping (alpha or eta)");
-    qs.v_tol = q.number("v_tol_m_s", "the speed below which the solid has settled (m/s)", qs.v_tol);
-    if (!(qs.v_tol > 0.0)) q.fail("v_tol_m_s", "expected > 0 (m/s)");
-    qs.min_steps = q.integer("min_steps", "the fewest relaxation steps per macro step", 10);
-    qs.max_steps = q.integer("max_steps", "the most relaxation steps per macro step", 5000);
-    if (!(qs.min_steps >= 1 && qs.max_steps >= qs.min_steps))
-      q.fail("max_steps", "expected 1 <= min_steps <= max_steps");
-    for (const char* k :
-         {"adaptive_scaling", "time_scaling_max", "time_scaling_min", "mechanical_steps"})
-      if (r.has(k))
-        r.fail(k, "not with quasi_static (no time scaling: the relaxation sets the steps)");
-    if (!r.has("dt_h_max_s"))
-      r.fail("dt_h_max_s", "missing: quasi_static steps by the macro step dt_h_max_s (s)");
-    c->quasi_static = qs;
-  }
-  if (r.has("failure")) {
-    const JsonReader f = r.object("failure");
-    f.only({"probe", "rate_m_s", "arrest_rate_m_s"});
-    FailureMonitor fm;
-    if (!f.has("probe")) f.fail("probe", "missing: expected the name of a probe");
-    fm.probe = f.string("probe", "the name of a probe");
-    if (!f.has("rate_m_s"))
-      f.fail("rate_m_s", "missing: expected the failure displacement rate (m/s)");
-    fm.rate = f.number("rate_m_s", "the failure displacement rate (m/s)");
-    fm.arrest_rate =
-        f.number("arrest_rate_m_s", "the arrest displacement rate (m/s)", fm.rate / 10);
-    if (!(fm.rate > 0.0 && fm.arrest_rate > 0.0 && fm.arrest_rate <= fm.rate))
-      f.fail("rate_m_s", "expected 0 < arrest_rate_m_s <= rate_m_s (m/s)");
-    c->failure = fm;
-  }
+  if (r.has("quasi_static")) c->quasi_static = read_quasi_static(r);
+  if (r.has("failure")) c->failure = read_failure(r.object("failure"));
   c->checkpoint_interval =
       r.number("checkpoint_interval_s", "the interval between checkpoints (s, physical)", 0.0);
   if (!(c->checkpoint_interval >= 0.0)) r.fail("checkpoint_interval_s", "expected >= 0 (s)");
   c->runaway_velocity =
       r.number("runaway_velocity_m_s", "the speed that stops a run as runaway (m/s)", 1e3);
   if (!(c->runaway_velocity > 0.0)) r.fail("runaway_velocity_m_s", "expected > 0 (m/s)");
-  if (r.has("reference")) {
-    const JsonReader f = r.object("reference");
-    f.only({"type", "profile", "scale_pl_Pa", "scale_u_m", "scale_T_K"});
-    ConsolidationReferenceSpec s;
-    s.type = f.string("type", "\"terzaghi\" or \"thermoelastic_consolidation\"");
-    if (s.type != "terzaghi" && s.type != "thermoelastic_consolidation")
-      f.fail("type",
-             "expected \"terzaghi\" or \"thermoelastic_consolidation\", got \"" + s.type + "\"");
-    if (!f.has("profile")) f.fail("profile", "missing: expected the name of a profile");
-    s.profile = f.string("profile", "the name of a profile");
-    s.scale_pl_Pa = f.number("scale_pl_Pa", "the pore-pressure error scale (Pa)", 0.0);
-    s.scale_u_m = f.number("scale_u_m", "the displacement error scale (m)", 0.0);
-    s.scale_T_K = f.number("scale_T_K", "the temperature error scale (K)", 0.0);
-    for (const char* k : {"scale_pl_Pa", "scale_u_m", "scale_T_K"})
-      if (f.has(k) && !(f.number(k, "a scale") > 0.0)) f.fail(k, "expected a scale > 0");
-    c->reference = s;
-  }
+  if (r.has("reference")) c->reference = read_reference(r.object("reference"));
   return c;
 }
 

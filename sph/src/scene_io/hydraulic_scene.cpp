@@ -2,65 +2,25 @@
 #include <cmath>
 #include <filesystem>
 
-#include "scene_io/readers.hpp"
 #include "casmf/io/material.hpp"
 #include "casmf/sph/scene.hpp"
+#include "scene_io/readers.hpp"
 
 namespace casmf::sph {
 
-void read_hydraulic(const JsonReader& root, Scene& s) {
-  if (!root.has("hydraulic"))
-    root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
-  const JsonReader r = root.object("hydraulic");
-  r.only({"elevation_head",  "integrator",
-          "alpha",           "sweeps",
-          "tpi_storage",     "Kl_Pa",
-          "g_m_s2",          "rho_l_kg_m3",
-          "Cs_u_1_Pa",       "negative_pressure_stabilisation",
-          "dT_tol_K",        "thaw_front_impermeable",
-          "shepard_every",   "cfl",
-          "dt_max_s",        "materials",
-          "boundaries",      "ponding",
-          "initial",         "reference",
-          "linear_tolerance"});
-  HydraulicSpec h;
-  h.integrator = r.string("integrator", "\"tpi\", \"explicit\" or \"implicit\"", "tpi");
-  if (h.integrator != "tpi" && h.integrator != "explicit" && h.integrator != "implicit")
-    r.fail("integrator",
-           "expected \"tpi\", \"explicit\" or \"implicit\", got \"" + h.integrator + "\"");
-  h.linear_tolerance =
-      r.number("linear_tolerance", "the relative residual of the implicit solve (-)", 1e-10);
-  if (!(h.linear_tolerance > 0.0 && h.linear_tolerance < 1e-2))
-    r.fail("linear_tolerance", "expected 0 < tolerance < 1e-2 (relative residual)");
-  h.alpha = r.number("alpha", "the TPI factor alpha (-)", 0.5);
-  if (!(h.alpha >= 0.0 && h.alpha <= 1.0)) r.fail("alpha", "expected 0 <= alpha <= 1 (-)");
-  h.sweeps = r.integer("sweeps", "TPI sweeps per step (>= 1)", 1);
-  if (h.sweeps < 1) r.fail("sweeps", "expected at least 1 sweep per step");
-  const std::string ts = r.string("tpi_storage", "\"p_n\" or \"p_star\"", "p_n");
-  if (ts != "p_n" && ts != "p_star")
-    r.fail("tpi_storage", "expected \"p_n\" or \"p_star\", got \"" + ts + "\"");
-  h.tpi_storage_pstar = ts == "p_star";
-  h.Kl = r.number("Kl_Pa", "the water bulk modulus (Pa); omit for incompressible water", 0.0);
-  if (r.has("Kl_Pa") && !(h.Kl > 0.0)) r.fail("Kl_Pa", "expected Kl > 0 (Pa)");
-  if (h.integrator == "explicit" && !(h.Kl > 0.0))
-    r.fail("Kl_Pa", "missing: the explicit integrator needs a water bulk modulus (Pa)");
-  h.g = r.number("g_m_s2", "the gravity (m/s^2)", 9.81);
-  if (!(h.g >= 0.0)) r.fail("g_m_s2", "expected g >= 0 (m/s^2)");
-  h.rho_l = r.number("rho_l_kg_m3", "the water density (kg/m^3)", 1000.0);
-  if (!(h.rho_l > 0.0)) r.fail("rho_l_kg_m3", "expected rho_l > 0 (kg/m^3)");
-  h.Cs_u = r.number("Cs_u_1_Pa", "the negative-pressure storage Cs_u (1/Pa)", 4e-6);
-  if (!(h.Cs_u >= 0.0)) r.fail("Cs_u_1_Pa", "expected Cs_u >= 0 (1/Pa)");
-  h.negative_pressure_stabilisation = r.boolean("negative_pressure_stabilisation", true);
-  h.dT_tol = r.number("dT_tol_K", "the frozen-state tolerance dT_tol (K)", 0.0);
-  if (!(h.dT_tol >= 0.0)) r.fail("dT_tol_K", "expected dT_tol >= 0 (K)");
-  h.thaw_front_impermeable = r.boolean("thaw_front_impermeable", false);
-  h.shepard_every = r.integer("shepard_every", "steps between Shepard filters (0: never)", 0);
-  if (h.shepard_every < 0) r.fail("shepard_every", "expected >= 0 steps");
-  h.cfl = r.number("cfl", "the explicit hydraulic step factor (-)", s.cfl);
-  if (!(h.cfl > 0.0 && h.cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");
-  h.dt_max = r.number("dt_max_s", "the largest coupled step (s)", 0.0);
-  if (!(h.dt_max >= 0.0)) r.fail("dt_max_s", "expected dt_max >= 0 (s)");
+namespace {
 
+// A scene boundary's name read from key (it must name one of s.boundaries).
+std::string boundary_named(const Scene& s, const JsonReader& b, const std::string& key) {
+  const std::string n = b.string(key, "the name of a scene boundary");
+  for (const BoundarySpec& bs : s.boundaries)
+    if (bs.name == n) return n;
+  b.fail(key, "unknown boundary \"" + n + "\"");
+  return n;
+}
+
+// hydraulic.materials: the permeability of every scene material.
+void read_water_materials(const JsonReader& r, const Scene& s, HydraulicSpec& h) {
   // materials: one entry per scene material
   if (!r.has("materials")) r.fail("materials", "missing: expected permeabilities per material");
   const JsonReader m = r.object("materials");
@@ -102,14 +62,10 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
     }
     h.materials.push_back(hmat);
   }
+}
 
-  auto boundary_named = [&](const JsonReader& b, const std::string& key) {
-    const std::string n = b.string(key, "the name of a scene boundary");
-    for (const BoundarySpec& bs : s.boundaries)
-      if (bs.name == n) return n;
-    b.fail(key, "unknown boundary \"" + n + "\"");
-    return n;
-  };
+// hydraulic.boundaries: drained or impermeable faces, by scene boundary.
+void read_water_boundaries(const JsonReader& r, const Scene& s, HydraulicSpec& h) {
   for (const BoundarySpec& bs : s.boundaries)
     if (bs.type == BoundarySpec::Type::temperature && bs.dummy_layers)
       r.fail("boundaries", "boundary \"" + bs.name +
@@ -122,7 +78,7 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
       b.only({"boundary", "type", "pl_Pa"});
       HydraulicBoundary hb;
       if (!b.has("boundary")) b.fail("boundary", "missing: expected a scene boundary name");
-      hb.boundary = boundary_named(b, "boundary");
+      hb.boundary = boundary_named(s, b, "boundary");
       for (const HydraulicBoundary& o : h.boundaries)
         if (o.boundary == hb.boundary)
           b.fail("boundary", "duplicate boundary \"" + o.boundary + "\"");
@@ -139,26 +95,108 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
       h.boundaries.push_back(hb);
     }
   }
-  h.elevation_head = r.boolean("elevation_head", true);
-  if (r.has("ponding")) {
-    const JsonReader p = r.object("ponding");
-    p.only({"boundary", "surface", "head_m"});
-    h.ponding = true;
-    h.ponding_surface = p.boolean("surface", false);
-    if (h.ponding_surface) {
-      if (p.has("boundary"))
-        p.fail("boundary", "expected one of \"boundary\" and \"surface\": true, not both");
-      if (!s.free_surface)
-        p.fail("surface",
-               "ponding on the surface needs thermal.free_surface (the detected surface "
-               "particles, sum_j W_ij V_j < threshold)");
-    } else {
-      if (!p.has("boundary"))
-        p.fail("boundary", "missing: expected a scene boundary name or \"surface\": true");
-      h.ponding_boundary = boundary_named(p, "boundary");
-    }
-    h.ponding_head = p.number("head_m", "the ponding pressure head (m)", -0.1);
+}
+
+// hydraulic.ponding: a ponding pressure head on a boundary or on the detected surface.
+void read_ponding(const JsonReader& p, const Scene& s, HydraulicSpec& h) {
+  p.only({"boundary", "surface", "head_m"});
+  h.ponding = true;
+  h.ponding_surface = p.boolean("surface", false);
+  if (h.ponding_surface) {
+    if (p.has("boundary"))
+      p.fail("boundary", "expected one of \"boundary\" and \"surface\": true, not both");
+    if (!s.free_surface)
+      p.fail("surface",
+             "ponding on the surface needs thermal.free_surface (the detected surface "
+             "particles, sum_j W_ij V_j < threshold)");
+  } else {
+    if (!p.has("boundary"))
+      p.fail("boundary", "missing: expected a scene boundary name or \"surface\": true");
+    h.ponding_boundary = boundary_named(s, p, "boundary");
   }
+  h.ponding_head = p.number("head_m", "the ponding pressure head (m)", -0.1);
+}
+
+// hydraulic.reference: the 1D finite-volume column.
+HydraulicReferenceSpec read_water_reference(const JsonReader& f, const Scene& s) {
+  f.only({"type", "cells", "scale_T_K", "scale_pl_Pa", "dt_s"});
+  HydraulicReferenceSpec ref;
+  ref.type = f.string("type", "\"freezing_column_fv\"");
+  if (ref.type != "freezing_column_fv")
+    f.fail("type", "expected \"freezing_column_fv\", got \"" + ref.type + "\"");
+  ref.cells = f.integer("cells", "the finite-volume cells (>= 10)", 400);
+  if (ref.cells < 10) f.fail("cells", "expected at least 10 cells");
+  ref.scale_T_K = f.number("scale_T_K", "the temperature error scale (K)", 1.0);
+  ref.scale_pl_Pa = f.number("scale_pl_Pa", "the pore-pressure error scale (Pa)", 1e4);
+  if (!(ref.scale_T_K > 0.0 && ref.scale_pl_Pa > 0.0))
+    f.fail("scale_T_K", "expected error scales > 0");
+  ref.dt_s = f.number("dt_s", "the reference time step (s)", 0.0);
+  if (s.materials.size() != 1 || !s.materials[0].has_curve)
+    f.fail("type", "freezing_column_fv needs one mixture material with a freezing curve");
+  return ref;
+}
+
+}  // namespace
+
+void read_hydraulic(const JsonReader& root, Scene& s) {
+  if (!root.has("hydraulic"))
+    root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
+  const JsonReader r = root.object("hydraulic");
+  r.only({"elevation_head",  "integrator",
+          "alpha",           "sweeps",
+          "tpi_storage",     "Kl_Pa",
+          "g_m_s2",          "rho_l_kg_m3",
+          "Cs_u_1_Pa",       "negative_pressure_stabilisation",
+          "dT_tol_K",        "thaw_front_impermeable",
+          "shepard_every",   "cfl",
+          "dt_max_s",        "materials",
+          "boundaries",      "ponding",
+          "initial",         "reference",
+          "linear_tolerance"});
+  HydraulicSpec h;
+  const std::string integ = r.string("integrator", "\"tpi\", \"explicit\" or \"implicit\"", "tpi");
+  if (integ != "tpi" && integ != "explicit" && integ != "implicit")
+    r.fail("integrator", "expected \"tpi\", \"explicit\" or \"implicit\", got \"" + integ + "\"");
+  h.integrator = integ == "explicit"   ? WaterIntegrator::explicit_step
+                 : integ == "implicit" ? WaterIntegrator::implicit
+                                       : WaterIntegrator::tpi;
+  h.linear_tolerance =
+      r.number("linear_tolerance", "the relative residual of the implicit solve (-)", 1e-10);
+  if (!(h.linear_tolerance > 0.0 && h.linear_tolerance < 1e-2))
+    r.fail("linear_tolerance", "expected 0 < tolerance < 1e-2 (relative residual)");
+  h.alpha = r.number("alpha", "the TPI factor alpha (-)", 0.5);
+  if (!(h.alpha >= 0.0 && h.alpha <= 1.0)) r.fail("alpha", "expected 0 <= alpha <= 1 (-)");
+  h.sweeps = r.integer("sweeps", "TPI sweeps per step (>= 1)", 1);
+  if (h.sweeps < 1) r.fail("sweeps", "expected at least 1 sweep per step");
+  const std::string ts = r.string("tpi_storage", "\"p_n\" or \"p_star\"", "p_n");
+  if (ts != "p_n" && ts != "p_star")
+    r.fail("tpi_storage", "expected \"p_n\" or \"p_star\", got \"" + ts + "\"");
+  h.tpi_storage_pstar = ts == "p_star";
+  h.Kl = r.number("Kl_Pa", "the water bulk modulus (Pa); omit for incompressible water", 0.0);
+  if (r.has("Kl_Pa") && !(h.Kl > 0.0)) r.fail("Kl_Pa", "expected Kl > 0 (Pa)");
+  if (h.integrator == WaterIntegrator::explicit_step && !(h.Kl > 0.0))
+    r.fail("Kl_Pa", "missing: the explicit integrator needs a water bulk modulus (Pa)");
+  h.g = r.number("g_m_s2", "the gravity (m/s^2)", 9.81);
+  if (!(h.g >= 0.0)) r.fail("g_m_s2", "expected g >= 0 (m/s^2)");
+  h.rho_l = r.number("rho_l_kg_m3", "the water density (kg/m^3)", 1000.0);
+  if (!(h.rho_l > 0.0)) r.fail("rho_l_kg_m3", "expected rho_l > 0 (kg/m^3)");
+  h.Cs_u = r.number("Cs_u_1_Pa", "the negative-pressure storage Cs_u (1/Pa)", 4e-6);
+  if (!(h.Cs_u >= 0.0)) r.fail("Cs_u_1_Pa", "expected Cs_u >= 0 (1/Pa)");
+  h.negative_pressure_stabilisation = r.boolean("negative_pressure_stabilisation", true);
+  h.dT_tol = r.number("dT_tol_K", "the frozen-state tolerance dT_tol (K)", 0.0);
+  if (!(h.dT_tol >= 0.0)) r.fail("dT_tol_K", "expected dT_tol >= 0 (K)");
+  h.thaw_front_impermeable = r.boolean("thaw_front_impermeable", false);
+  h.shepard_every = r.integer("shepard_every", "steps between Shepard filters (0: never)", 0);
+  if (h.shepard_every < 0) r.fail("shepard_every", "expected >= 0 steps");
+  h.cfl = r.number("cfl", "the explicit hydraulic step factor (-)", s.cfl);
+  if (!(h.cfl > 0.0 && h.cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");
+  h.dt_max = r.number("dt_max_s", "the largest coupled step (s)", 0.0);
+  if (!(h.dt_max >= 0.0)) r.fail("dt_max_s", "expected dt_max >= 0 (s)");
+
+  read_water_materials(r, s, h);
+  read_water_boundaries(r, s, h);
+  h.elevation_head = r.boolean("elevation_head", true);
+  if (r.has("ponding")) read_ponding(r.object("ponding"), s, h);
   if (r.has("initial")) {
     const JsonReader in = r.object("initial");
     in.only({"water_table_m", "pl_Pa"});
@@ -166,27 +204,9 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
     if (h.water_table) h.water_table_y = in.number("water_table_m", "the water-table height y (m)");
     h.pl0 = in.number("pl_Pa", "the uniform pore pressure (Pa)", 0.0);
   }
-  if (r.has("reference")) {
-    const JsonReader f = r.object("reference");
-    f.only({"type", "cells", "scale_T_K", "scale_pl_Pa", "dt_s"});
-    HydraulicReferenceSpec ref;
-    ref.type = f.string("type", "\"freezing_column_fv\"");
-    if (ref.type != "freezing_column_fv")
-      f.fail("type", "expected \"freezing_column_fv\", got \"" + ref.type + "\"");
-    ref.cells = f.integer("cells", "the finite-volume cells (>= 10)", 400);
-    if (ref.cells < 10) f.fail("cells", "expected at least 10 cells");
-    ref.scale_T_K = f.number("scale_T_K", "the temperature error scale (K)", 1.0);
-    ref.scale_pl_Pa = f.number("scale_pl_Pa", "the pore-pressure error scale (Pa)", 1e4);
-    if (!(ref.scale_T_K > 0.0 && ref.scale_pl_Pa > 0.0))
-      f.fail("scale_T_K", "expected error scales > 0");
-    ref.dt_s = f.number("dt_s", "the reference time step (s)", 0.0);
-    if (s.materials.size() != 1 || !s.materials[0].has_curve)
-      f.fail("type", "freezing_column_fv needs one mixture material with a freezing curve");
-    h.reference = ref;
-  }
+  if (r.has("reference")) h.reference = read_water_reference(r.object("reference"), s);
   // (time.integrator "implicit" is checked with the physics, in scene.cpp)
-  if ((s.integrator != "explicit" && s.integrator != "implicit") || s.enthalpy_form ||
-      s.scheme != "euler")
+  if (s.integrator == HeatIntegrator::cvode || s.enthalpy_form || s.scheme != HeatScheme::euler)
     root.object("time").fail(
         "integrator",
         "scenes with water advance heat by explicit Euler in the apparent-capacity form "

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "casmf/sph/step_plan.hpp"
 #include "time/integrators.hpp"
+#include "time/steps.hpp"
 
 namespace casmf::sph {
 
@@ -16,7 +18,7 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
   const auto& mats = m.scene.materials;
   const std::size_t n = P.n_real;
   const bool enthalpy = m.scene.enthalpy_form;
-  const bool rk3 = m.scene.scheme == "ssprk3";
+  const bool rk3 = m.scene.scheme == HeatScheme::ssprk3;
   std::vector<double> r, u(n), u0, du(n);
   // state from temperatures, and back
   for (std::size_t i = 0; i < n; ++i)
@@ -46,13 +48,8 @@ void run_explicit(Model& m, const std::vector<double>& times, const EventFn& on_
   H.properties();
   while (k < times.size()) {
     deriv();
-    const StepLimits L = step_limits(m);
-    double dt = cap_temperature_change(m, r, L.max_dT_K, L.dt * (rk3 ? m.scene.rk3_factor : 1.0));
-    bool land = false;
-    if (t + dt >= times[k] - 1e-12 * times[k]) {
-      dt = times[k] - t;
-      land = true;
-    }
+    double dt = plan_step(m, r, 1.0).dt;  // SSP-RK3: rk3_factor times the CFL step
+    const bool land = land_on_event(t, times[k], dt);
     if (!rk3) {
       axpy(u, 0.0, u, 1.0, dt);
       apply(u);

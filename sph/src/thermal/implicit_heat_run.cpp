@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "casmf/sph/implicit_heat.hpp"
+#include "casmf/sph/step_plan.hpp"
 #include "time/integrators.hpp"
+#include "time/steps.hpp"
 
 namespace casmf::sph {
 
@@ -13,12 +15,6 @@ ImplicitHeatOptions implicit_heat_options(const Scene& s) {
   ImplicitHeatOptions o;
   o.newton_tol_K = s.newton_tol_K;
   return o;
-}
-
-double implicit_heat_cap(Model& m, std::vector<double>& r, double dt) {
-  if (!(m.scene.max_dT_K > 0.0)) return dt;
-  m.heat->rate(r);
-  return cap_temperature_change(m, r, m.scene.max_dT_K, dt);
 }
 
 void run_implicit_heat(Model& m, const std::vector<double>& times, const EventFn& on_event,
@@ -30,12 +26,9 @@ void run_implicit_heat(Model& m, const std::vector<double>& times, const EventFn
   std::size_t k = 0;
   m.heat->properties();
   while (k < times.size()) {
-    double dt = implicit_heat_cap(m, r, m.scene.dt_s);
-    bool land = false;
-    if (t + dt >= times[k] - 1e-12 * times[k]) {
-      dt = times[k] - t;
-      land = true;
-    }
+    if (plan_needs_rate(m)) m.heat->rate(r);  // the time.max_dT_K cap
+    double dt = plan_step(m, r, 1.0).dt;
+    const bool land = land_on_event(t, times[k], dt);
     implicit_heat_advance(P, m.nbr, m.geom, *m.heat, dt, o, m.heat_implicit);
     t = land ? times[k] : t + dt;
     ++res.steps;

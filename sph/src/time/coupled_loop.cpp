@@ -1,24 +1,28 @@
-// Coupled thermo-hydro-mechanical scenes: the solid particle set and the double-scale time loop
-// (coupling.hpp). The heat and pore-water kernels run on the model's particles (real particles
-// plus their mirrors); the mechanics runs on its own set (the same real particles, in the same
-// order, plus walls and load particles). After every macro step the real positions and volumes
-// are copied across and the mirrors reflected again; the neighbour list and pair geometry of
-// the heat and water kernels are rebuilt once particles have moved a fraction of dx.
-#include <omp.h>
-
+// The double-scale time loop of coupled thermo-hydro-mechanical scenes (coupling.hpp;
+// docs/sph-model.md section 11.4 gives the order). One macro step of dt, chosen by the step
+// planner, runs the stages
+//   heat (backward Euler or explicit Euler) and the heat-to-water hand-off,
+//   the undrained split's start (implicit water),
+//   the mechanics: a relaxation to equilibrium (quasi-static) or N_m sub-steps,
+//   the pore water with the solid's volume change,
+//   the heat/water geometry following the solid,
+//   the monitors (state check, time scaling, failure) and the checkpoint,
+// and then fires the events its end reaches. The heat and pore-water kernels run on the
+// model's particles (real particles plus their mirrors); the mechanics on its own set (the same
+// real particles in the same order, plus walls and load particles), whose positions and volumes
+// are copied across after every macro step.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <sstream>
-#include <stdexcept>
 
-#include "casmf/io/input_error.hpp"
 #include "casmf/sph/checkpoint.hpp"
 #include "casmf/sph/coupling.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/step_plan.hpp"
+#include "time/coupled_state.hpp"
 #include "time/integrators.hpp"
+#include "time/steps.hpp"
 
 namespace casmf::sph {
 
@@ -29,535 +33,322 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// A mirror's position is its source reflected across one or two axis-aligned planes, found
-// from the positions at build time.
-struct MirrorMap {
-  std::vector<std::array<std::int8_t, 2>> flip;  // per particle beyond n_real: reflected axes
-  std::vector<std::array<double, 2>> plane;
+class CoupledLoop {
+ public:
+  CoupledLoop(Model& m, const RunOptions& o, RunResult& res)
+      : m_(m),
+        s_(m.scene),
+        cs_(*m.scene.coupling),
+        mech_(*m.mech),
+        F_(mech_.fields()),
+        W_(m.hydro.get()),
+        o_(o),
+        res_(res),
+        st_(res.coupled),
+        undrained_(W_ && s_.hydraulic->integrator == WaterIntegrator::implicit),
+        mirrors_(mirror_map(m.P(), s_.dx)),
+        T_old_(m.P().n_real),
+        div_(m.P().n_real, 0.0) {
+    if (undrained_) mech_.set_undrained(&und_);  // the undrained split (undrained_begin)
+  }
+  // the mechanics holds a pointer to und_ for the run only, also when the run throws
+  ~CoupledLoop() { mech_.set_undrained(nullptr); }
+  CoupledLoop(const CoupledLoop&) = delete;
+  CoupledLoop& operator=(const CoupledLoop&) = delete;
+
+  void run(const std::vector<double>& times, const EventFn& on_event, const ProgressFn& progress);
+
+ private:
+  void start();
+  void initial_state();
+  double plan();
+  void heat(double dt);
+  void undrained_begin();
+  void relax(double dt);
+  void substeps(double dt);
+  void water(double dt);
+  void geometry();
+  void monitors(double dt);
+  void checkpoint();
+  void finish();
+  void pl_to_solid();
+
+  Model& m_;
+  const Scene& s_;
+  const CouplingSpec& cs_;
+  Mechanics& mech_;
+  MechFields& F_;
+  HydraulicKernel* W_;
+  const RunOptions& o_;
+  RunResult& res_;
+  CoupledStats& st_;
+  const bool undrained_;
+  const MirrorMap mirrors_;
+  std::vector<double> und_, r_, T_old_, div_;
+  PhaseBefore before_;
+  LoopState ls_;
+  double dt_m_ = 0.0;  // the mechanical step of this macro step (planner)
+  std::size_t fprobe_ = 0;
 };
 
-MirrorMap mirror_map(const Particles<2>& P, double dx) {
-  MirrorMap mm;
-  const std::size_t n = P.n_real, N = P.size();
-  mm.flip.assign(N - n, {0, 0});
-  mm.plane.assign(N - n, {0.0, 0.0});
-  for (std::size_t i = n; i < N; ++i) {
-    if (P.kind[i] != Kind::mirror) continue;
-    const std::int32_t s = P.source[i];
-    for (int c = 0; c < 2; ++c)
-      if (std::abs(P.x[c][i] - P.x[c][s]) > 1e-9 * dx) {
-        mm.flip[i - n][c] = 1;
-        mm.plane[i - n][c] = 0.5 * (P.x[c][i] + P.x[c][s]);
-      }
+void CoupledLoop::run(const std::vector<double>& times, const EventFn& on_event,
+                      const ProgressFn& progress) {
+  start();
+  std::size_t k = 0;
+  while (k < times.size() && times[k] <= ls_.t * (1.0 + 1e-14)) ++k;  // restart: events passed
+  res_.steps = ls_.steps;
+  while (k < times.size()) {
+    auto c0 = Clock::now();
+    double dt = plan();
+    const bool land = land_on_event(ls_.t, times[k], dt);
+    heat(dt);
+    st_.t_heat += seconds_since(c0);
+    undrained_begin();
+    c0 = Clock::now();
+    relax(dt);
+    substeps(dt);
+    st_.t_mech += seconds_since(c0);
+    c0 = Clock::now();
+    water(dt);
+    st_.t_water += seconds_since(c0);
+    c0 = Clock::now();
+    geometry();
+    st_.t_geom += seconds_since(c0);
+    ++ls_.steps;
+    res_.steps = ls_.steps;
+    ls_.t = land ? times[k] : ls_.t + dt;
+    monitors(dt);
+    checkpoint();
+    fire_events(ls_.t, res_.steps, times, k, on_event, progress);
   }
-  return mm;
+  finish();
 }
 
-// Real positions and volumes from the solid; mirrors follow their sources.
-void sync_positions(Model& m, const MirrorMap& mm) {
-  Particles<2>& P = m.P();
-  const Particles<2>& Q = m.solid->P();
-  const std::size_t n = P.n_real, N = P.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    P.x[0][i] = Q.x[0][i];
-    P.x[1][i] = Q.x[1][i];
-    P.V[i] = Q.V[i];
+void CoupledLoop::pl_to_solid() {
+  for (std::size_t i = 0; i < m_.P().n_real; ++i) F_.pl[i] = W_->pl[i];
+  mech_.copy_partner_stress();
+}
+
+// The loop state from the checkpoint or the initial state, then the fields every run needs.
+void CoupledLoop::start() {
+  if (!o_.restart.empty()) ls_ = load_checkpoint(m_, o_.restart);
+  m_.heat->properties();
+  if (W_) {
+    W_->update_state(m_.P().T, m_.heat->Sr);
+    W_->div_vs = div_.data();
+    pl_to_solid();
   }
-  for (std::size_t i = n; i < N; ++i) {
-    if (P.kind[i] != Kind::mirror) continue;
-    const std::int32_t s = P.source[i];
-    for (int c = 0; c < 2; ++c)
-      P.x[c][i] = mm.flip[i - n][c] ? 2.0 * mm.plane[i - n][c] - P.x[c][s] : P.x[c][s];
-    P.V[i] = P.V[s];
+  if (o_.restart.empty()) initial_state();
+  if (s_.thermal) {
+    // particles beyond the real ones (walls, load and driven particles) keep T0
+    F_.T_n.assign(F_.mode.size(), kZeroCelsius + s_.T0_C);
+    F_.T_np1 = F_.T_n;
   }
+  // implicit water: the solid feels its undrained pore stiffness from t = 0 (not in the gravity
+  // stage, which holds pl)
+  if (undrained_) mech_.set_pore_modulus(pore_modulus_bound(s_));
+  fprobe_ = cs_.failure ? probe_particle(m_, cs_.failure->probe) : 0;
+  if (o_.restart.empty() && cs_.failure)
+    ls_.u_prev[0] = F_.u[0][fprobe_], ls_.u_prev[1] = F_.u[1][fprobe_];
+  st_.restarted_from = o_.restart;
+  st_.S_history.emplace_back(ls_.t, ls_.S);
 }
 
-void rebuild_geometry(Model& m) {
-  m.nbr = build_neighbours(m.P(), m.P().n_real, m.kernel.support());
-  GeometryOptions go;
-  go.corrected = m.scene.corrected;
-  go.max_condition = m.scene.max_condition;
-  m.geom = build_geometry(m.P(), m.nbr, m.kernel, go);
-}
-
-}  // namespace
-
-namespace {
-
-// The pore water's largest stiffness on the solid, Kl / n of the least porous material: the
-// stress carries Sr pl, and Sr f / C = (Sr + eta (1 - Sr)) Kl / n <= Kl / n (Cs_u only lowers
-// it), so no state stiffens the solid beyond this.
-double pore_modulus_bound(const Scene& sc) {
-  double n_min = 1.0;
-  for (const HeatMaterial& hm : sc.materials)
-    if (hm.porosity > 0.0) n_min = std::min(n_min, hm.porosity);
-  return sc.hydraulic && sc.hydraulic->Kl > 0.0 ? sc.hydraulic->Kl / n_min : 0.0;
-}
-
-}  // namespace
-
-void build_coupled(Model& m) {
-  const Particles<2>& P = m.P();
-  auto s = std::make_unique<Model>();
-  s->scene = m.scene;
-  s->h = m.h;
-  s->kernel = m.kernel;
-  Particles<2>& Q = s->built.P;
-  Q.allocate_thermal();
-  for (std::size_t i = 0; i < P.n_real; ++i) {
-    Q.add(P.pos(i), P.V[i], Kind::real, -1, P.material[i]);
-    Q.T[i] = P.T[i];
+// The stage before t = 0 carries the initial pore pressure; the heat/water set then follows
+// the settled positions.
+void CoupledLoop::initial_state() {
+  HeatKernel<2>& H = *m_.heat;
+  st_.loading_steps = prepare_coupled_initial_state(m_);
+  // the stage's compaction is not a source of the pore water at t = 0
+  std::fill(F_.ev_acc.begin(), F_.ev_acc.end(), 0.0);
+  if (st_.loading_steps > 0) {
+    sync_positions(m_, mirrors_);
+    rebuild_geometry(m_);
+    H.properties();
+    if (W_) W_->update_state(m_.P().T, H.Sr);
   }
-  Q.n_real = P.n_real;
-  m.solid = std::move(s);
-  m.mech = std::make_unique<Mechanics>(*m.solid);
-  // explicit water holds pl through the solid steps but its waves are undrained all the same
-  const Scene& sc = m.scene;
-  if (sc.hydraulic && sc.hydraulic->integrator == "explicit")
-    m.mech->set_pore_modulus(pore_modulus_bound(sc));
+  if (W_) W_->mass0 = W_->water_mass(H.Sr);
+  ls_.x_geom = m_.P().x;
+  ls_.V_geom = m_.P().V;
+  ls_.S = cs_.scale_max;
+  ls_.next_checkpoint = cs_.checkpoint_interval > 0.0 ? cs_.checkpoint_interval : INFINITY;
 }
 
-namespace {
-
-// The loop state that is not in the fields (a checkpoint holds it).
-struct LoopState {
-  double t = 0.0, S = 1.0, next_checkpoint = INFINITY;
-  long steps = 0, mech_steps = 0, rebuilds = 0, quiet = 0;
-  std::array<std::vector<double>, 2> x_geom;  // heat/water positions at the last rebuild
-  std::vector<double> V_geom;                 // and volumes (the pair geometry holds V_j)
-  // failure monitor
-  double u_prev[2] = {0.0, 0.0};
-  double failure_t = NAN, arrest_t = NAN, rate_max = 0.0;
-  // quasi-static mechanics: macro steps that did not settle, the first one's end, the most
-  // relaxation steps of a macro step
-  long qs_unsettled = 0, qs_steps_max = 0;
-  double qs_first_unsettled_t = NAN;
-};
-
-std::string state_dump(const Model& m, std::size_t i) {
-  const Particles<2>& P = m.P();
-  const MechFields& F = m.mech->fields();
-  std::ostringstream o;
-  o.precision(10);
-  o << "particle " << i << " at (" << P.x[0][i] << ", " << P.x[1][i]
-    << ") m: T = " << P.T[i] - kZeroCelsius << " degC";
-  if (m.hydro) o << ", pl = " << m.hydro->pl[i] << " Pa";
-  o << ", v = (" << F.v[0][i] << ", " << F.v[1][i] << ") m/s, u = (" << F.u[0][i] << ", "
-    << F.u[1][i] << ") m, sig* = [";
-  for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << F.state[i].sig[k];
-  o << "] Pa, p0* = " << F.state[i].p0 << " Pa, eq_p = " << F.state[i].eq_p;
-  return o.str();
-}
-
-// NaN or runaway particles stop the run with the first offender's state.
-void check_state(const Model& m, double t, double v_max) {
-  const Particles<2>& P = m.P();
-  const MechFields& F = m.mech->fields();
-  for (std::size_t i = 0; i < P.n_real; ++i) {
-    const double v = std::hypot(F.v[0][i], F.v[1][i]);
-    const bool bad = !std::isfinite(P.T[i]) || !std::isfinite(v) ||
-                     !std::isfinite(F.state[i].sig[0] + F.state[i].sig[1]) ||
-                     (m.hydro && !std::isfinite(m.hydro->pl[i]));
-    if (bad || v > v_max)
-      throw std::runtime_error(
-          std::string(bad ? "a non-finite value" : "a runaway particle") +
-          " at t = " + std::to_string(t) + " s: " + state_dump(m, i) +
-          (bad ? "" : " (coupling.runaway_velocity_m_s = " + std::to_string(v_max) + ")"));
+// The macro step from the step planner (the heat rate first when a limit needs it).
+double CoupledLoop::plan() {
+  if (plan_needs_rate(m_)) {
+    m_.heat->rate(r_);
+    if (s_.integrator == HeatIntegrator::explicit_step) ++res_.rhs_evals;
   }
+  const StepPlan p = plan_step(m_, r_, ls_.S);
+  dt_m_ = p.dt_m;
+  return p.dt;
 }
 
-std::size_t probe_particle(const Model& m, const std::string& name) {
-  const Particles<2>& P = m.P();
-  for (const ProbeSpec& p : m.scene.probes) {
-    if (p.name != name) continue;
-    double best = INFINITY;
-    std::size_t bi = 0;
-    for (std::size_t i = 0; i < P.n_real; ++i) {
-      const double d = std::hypot(P.x[0][i] - p.at[0], P.x[1][i] - p.at[1]);
-      if (d < best) best = d, bi = i;
+// Heat: backward Euler in the enthalpy form, or explicit Euler in the apparent-capacity form;
+// then the hand-off to the water.
+void CoupledLoop::heat(double dt) {
+  Particles<2>& P = m_.P();
+  for (std::size_t i = 0; i < P.n_real; ++i) T_old_[i] = P.T[i];
+  if (!s_.thermal) return;
+  before_.take(m_);
+  if (s_.integrator == HeatIntegrator::implicit)
+    implicit_heat_advance(P, m_.nbr, m_.geom, *m_.heat, dt, implicit_heat_options(s_),
+                          m_.heat_implicit);
+  else
+    explicit_heat_euler(m_, r_, dt);
+  if (W_) heat_to_water(m_, before_, dt);
+}
+
+void CoupledLoop::undrained_begin() {
+  if (!undrained_) return;
+  W_->begin_undrained(und_);
+  pl_to_solid();  // ponding may have changed pl
+}
+
+// Quasi-static: relax to equilibrium at the macro step's end temperatures, the whole
+// temperature change in the first relaxation step and none after it.
+void CoupledLoop::relax(double dt) {
+  const std::optional<QuasiStatic>& qs = cs_.quasi_static;
+  if (!qs) return;
+  const Particles<2>& P = m_.P();
+  const std::size_t n = P.n_real;
+  mech_.begin_relaxation(qs->eta, qs->alpha);
+  long j = 0;
+  bool settled = false;
+  if (s_.thermal)
+    for (std::size_t i = 0; i < n; ++i) F_.T_n[i] = T_old_[i], F_.T_np1[i] = P.T[i];
+  for (; j < qs->max_steps; ++j) {
+    mech_.step(dt_m_);
+    if (s_.thermal && j == 0) std::copy(P.T.begin(), P.T.begin() + std::int64_t(n), F_.T_n.begin());
+    if (j + 1 >= qs->min_steps && mech_.max_speed() < qs->v_tol) {
+      settled = true;
+      ++j;
+      break;
     }
-    return bi;
   }
-  return 0;
+  mech_.end_relaxation();
+  ls_.mech_steps += j;
+  ls_.qs_steps_max = std::max(ls_.qs_steps_max, j);
+  if (!settled) {
+    ++ls_.qs_unsettled;
+    if (std::isnan(ls_.qs_first_unsettled_t)) ls_.qs_first_unsettled_t = ls_.t + dt;
+  }
 }
 
-void save_checkpoint(const Model& m, const LoopState& ls, const std::string& path) {
-  const Particles<2>& P = m.P();
-  CheckpointWriter w(nlohmann::json{{"scene", m.scene.name},
-                                    {"scene_file", m.scene.file},
-                                    {"threads", omp_get_max_threads()},
-                                    {"t_s", ls.t},
-                                    {"macro_steps", ls.steps}});
-  w.add("threads", std::int64_t{omp_get_max_threads()});
-  w.add("n_real", std::int64_t(P.n_real));
-  w.add("n_solid", std::int64_t(m.mech->fields().mode.size()));
-  w.add("loop.t", ls.t);
-  w.add("loop.S", ls.S);
-  w.add("loop.next_checkpoint", ls.next_checkpoint);
-  w.add("loop.steps", std::int64_t{ls.steps});
-  w.add("loop.mech_steps", std::int64_t{ls.mech_steps});
-  w.add("loop.rebuilds", std::int64_t{ls.rebuilds});
-  w.add("loop.quiet", std::int64_t{ls.quiet});
-  w.add("loop.x_geom", ls.x_geom[0]);
-  w.add("loop.y_geom", ls.x_geom[1]);
-  w.add("loop.V_geom", ls.V_geom);
-  w.add("loop.u_prev", std::vector<double>{ls.u_prev[0], ls.u_prev[1]});
-  w.add("loop.failure", std::vector<double>{ls.failure_t, ls.arrest_t, ls.rate_max});
-  w.add("loop.quasi_static", std::vector<double>{double(ls.qs_unsettled), double(ls.qs_steps_max),
-                                                 ls.qs_first_unsettled_t});
-  w.add("heat.x", P.x[0]);
-  w.add("heat.y", P.x[1]);
-  w.add("heat.V", P.V);
-  w.add("heat.T", P.T);
-  const ImplicitHeatCounters& hc = m.heat_implicit;
-  std::vector<double> hv{double(hc.steps), double(hc.newton_iterations), double(hc.newton_max),
-                         double(hc.line_search_cuts), double(hc.splits)};
-  for (double x : hc.linear.pack()) hv.push_back(x);
-  w.add("heat.implicit", hv);
-  if (m.hydro) {
-    const HydraulicKernel& W = *m.hydro;
-    w.add("water.pl", W.pl);
-    w.add("water.pl_prev", W.pl_prev);
-    w.add("water.pl_init", W.pl_init);
-    w.add("water.scalars", std::vector<double>{W.inflow_volume, W.stored_volume, W.mass0});
-    w.add("water.sweeps", std::int64_t{W.sweeps_done});
-    w.add("water.linear", W.linear.pack());
+// The time-scaled dynamic solid: sub-steps with the temperature interpolated across the macro
+// step and pl held.
+void CoupledLoop::substeps(double dt) {
+  if (cs_.quasi_static) return;
+  const Particles<2>& P = m_.P();
+  const MechSubsteps k = mech_substeps(m_, dt_m_, dt);
+  st_.S_min = std::min(st_.S_min, k.scaling);
+  st_.S_max = std::max(st_.S_max, k.scaling);
+  for (int j = 0; j < k.count; ++j) {
+    if (s_.thermal) {
+      const double f0 = double(j) / k.count, f1 = double(j + 1) / k.count;
+      for (std::size_t i = 0; i < P.n_real; ++i) {
+        F_.T_n[i] = T_old_[i] + f0 * (P.T[i] - T_old_[i]);
+        F_.T_np1[i] = T_old_[i] + f1 * (P.T[i] - T_old_[i]);
+      }
+    }
+    mech_.step(k.dt);
   }
-  m.mech->save(w);
-  w.write(path);
+  ls_.mech_steps += k.count;
 }
 
-LoopState load_checkpoint(Model& m, const std::string& path) {
-  const CheckpointReader r(path);
-  Particles<2>& P = m.P();
-  std::int64_t threads = 0, n_real = 0, n_solid = 0, v = 0;
-  r.get("threads", threads);
-  r.get("n_real", n_real);
-  r.get("n_solid", n_solid);
-  if (std::size_t(n_real) != P.n_real || std::size_t(n_solid) != m.mech->fields().mode.size())
-    throw InputError(
-        path, "n_real",
-        "the checkpoint has " + std::to_string(n_real) + " real and " + std::to_string(n_solid) +
-            " solid particles, the scene " + std::to_string(P.n_real) + " and " +
-            std::to_string(m.mech->fields().mode.size()) + " (a different scene or resolution)");
-  if (threads != omp_get_max_threads())
-    std::fprintf(stderr,
-                 "note: the checkpoint was written with %lld threads, this run has %d: the "
-                 "continuation is not bit for bit the uninterrupted run\n",
-                 static_cast<long long>(threads), omp_get_max_threads());
-  LoopState ls;
-  r.get("loop.t", ls.t);
-  r.get("loop.S", ls.S);
-  r.get("loop.next_checkpoint", ls.next_checkpoint);
-  r.get("loop.steps", v), ls.steps = long(v);
-  r.get("loop.mech_steps", v), ls.mech_steps = long(v);
-  r.get("loop.rebuilds", v), ls.rebuilds = long(v);
-  r.get("loop.quiet", v), ls.quiet = long(v);
-  r.get("loop.x_geom", ls.x_geom[0], P.size());
-  r.get("loop.y_geom", ls.x_geom[1], P.size());
-  r.get("loop.V_geom", ls.V_geom, P.size());
-  std::vector<double> u, f;
-  r.get("loop.u_prev", u, 2);
-  r.get("loop.failure", f, 3);
-  ls.u_prev[0] = u[0], ls.u_prev[1] = u[1];
-  ls.failure_t = f[0], ls.arrest_t = f[1], ls.rate_max = f[2];
-  if (r.has("loop.quasi_static")) {  // absent in checkpoints written before the option
-    r.get("loop.quasi_static", f, 3);
-    ls.qs_unsettled = long(f[0]), ls.qs_steps_max = long(f[1]), ls.qs_first_unsettled_t = f[2];
+// Pore water with the solid's volume change over the macro step (physical clock).
+void CoupledLoop::water(double dt) {
+  if (W_) {
+    for (std::size_t i = 0; i < m_.P().n_real; ++i) div_[i] = undrained_ ? 0.0 : F_.ev_acc[i] / dt;
+    if (undrained_) W_->end_undrained(F_.pl);  // the flow starts from the undrained pressures
+    water_step(m_, dt);
+    if (s_.hydraulic->shepard_every > 0 && (ls_.steps + 1) % s_.hydraulic->shepard_every == 0)
+      W_->shepard();
+    pl_to_solid();
   }
-  std::array<std::vector<double>, 2> x;
-  r.get("heat.x", x[0], P.size());
-  r.get("heat.y", x[1], P.size());
-  r.get("heat.V", P.V, P.size());
-  r.get("heat.T", P.T, P.size());
-  if (r.has("heat.implicit")) {  // absent in checkpoints written before implicit heat
-    std::vector<double> h;
-    r.get("heat.implicit", h, 10);
-    ImplicitHeatCounters& hc = m.heat_implicit;
-    hc.steps = long(h[0]), hc.newton_iterations = long(h[1]), hc.newton_max = long(h[2]);
-    hc.line_search_cuts = long(h[3]), hc.splits = long(h[4]);
-    hc.linear.unpack(std::vector<double>(h.begin() + 5, h.end()));
+  std::fill(F_.ev_acc.begin(), F_.ev_acc.end(), 0.0);
+}
+
+// The heat/water set follows the solid; its neighbours and pair geometry are rebuilt once a
+// particle has moved geometry_refresh_over_dx dx since the last rebuild.
+void CoupledLoop::geometry() {
+  const Particles<2>& P = m_.P();
+  sync_positions(m_, mirrors_);
+  double moved2 = 0.0;
+  for (std::size_t i = 0; i < P.n_real; ++i) {
+    const double ex = P.x[0][i] - ls_.x_geom[0][i], ey = P.x[1][i] - ls_.x_geom[1][i];
+    moved2 = std::max(moved2, ex * ex + ey * ey);
   }
-  if (m.hydro) {
-    HydraulicKernel& W = *m.hydro;
-    r.get("water.pl", W.pl, P.size());
-    r.get("water.pl_prev", W.pl_prev, P.size());
-    r.get("water.pl_init", W.pl_init, P.size());
-    std::vector<double> sc;
-    r.get("water.scalars", sc, 3);
-    W.inflow_volume = sc[0], W.stored_volume = sc[1], W.mass0 = sc[2];
-    r.get("water.sweeps", v), W.sweeps_done = long(v);
-    std::vector<double> lin;
-    r.get("water.linear", lin, 5);
-    W.linear.unpack(lin);
+  if (moved2 > std::pow(cs_.geometry_refresh_over_dx * s_.dx, 2)) {
+    rebuild_geometry(m_);
+    ls_.x_geom = P.x;
+    ls_.V_geom = P.V;
+    ++ls_.rebuilds;
   }
-  m.mech->load(r);
-  // the heat/water geometry as it was last built, then the current positions and volumes
-  const std::vector<double> V = P.V;
-  P.x = ls.x_geom;
-  P.V = ls.V_geom;
-  rebuild_geometry(m);
-  P.x = x;
-  P.V = V;
-  return ls;
+}
+
+// The state check, the time scaling from the kinetic energy of the mechanics, and failure and
+// arrest from the probe's displacement rate on the physical clock.
+void CoupledLoop::monitors(double dt) {
+  check_state(m_, ls_.t, cs_.runaway_velocity);
+  const std::size_t n = m_.P().n_real;
+  if (!cs_.quasi_static && cs_.adaptive.v_rms > 0.0) {
+    double e2 = 0.0, mass = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      e2 += F_.m[i] * (F_.v[0][i] * F_.v[0][i] + F_.v[1][i] * F_.v[1][i]);
+      mass += F_.m[i];
+    }
+    const double v_rms = std::sqrt(e2 / mass);
+    const double S_old = ls_.S;
+    if (v_rms > cs_.adaptive.v_rms) {
+      ls_.S = std::max(cs_.scale_min, 0.5 * ls_.S);
+      ls_.quiet = 0;
+    } else if (v_rms < 0.25 * cs_.adaptive.v_rms && ++ls_.quiet >= cs_.adaptive.quiet_steps) {
+      ls_.S = std::min(cs_.scale_max, cs_.adaptive.grow * ls_.S);
+      ls_.quiet = 0;
+    }
+    if (ls_.S != S_old) st_.S_history.emplace_back(ls_.t, ls_.S);
+  }
+  if (cs_.failure) {
+    const double du =
+        std::hypot(F_.u[0][fprobe_] - ls_.u_prev[0], F_.u[1][fprobe_] - ls_.u_prev[1]);
+    const double rate = du / dt;
+    ls_.u_prev[0] = F_.u[0][fprobe_], ls_.u_prev[1] = F_.u[1][fprobe_];
+    ls_.rate_max = std::max(ls_.rate_max, rate);
+    if (std::isnan(ls_.failure_t) && rate > cs_.failure->rate) ls_.failure_t = ls_.t;
+    if (!std::isnan(ls_.failure_t) && std::isnan(ls_.arrest_t) && rate < cs_.failure->arrest_rate)
+      ls_.arrest_t = ls_.t;
+  }
+}
+
+void CoupledLoop::checkpoint() {
+  if (o_.out_dir.empty() || ls_.t < ls_.next_checkpoint * (1.0 - 1e-12)) return;
+  const auto c0 = Clock::now();
+  const std::filesystem::path dir = std::filesystem::path(o_.out_dir) / "checkpoints";
+  std::filesystem::create_directories(dir);
+  while (ls_.next_checkpoint <= ls_.t * (1.0 + 1e-12))
+    ls_.next_checkpoint += cs_.checkpoint_interval;
+  save_checkpoint(m_, ls_, (dir / checkpoint_name(ls_.t)).string());
+  st_.t_ckpt += seconds_since(c0);
+}
+
+void CoupledLoop::finish() {
+  res_.sim_time = ls_.t;
+  if (W_) W_->wall_s += st_.t_water;
+  st_.mech_steps = ls_.mech_steps;
+  st_.rebuilds = ls_.rebuilds;
+  st_.qs_unsettled = ls_.qs_unsettled, st_.qs_steps_max = ls_.qs_steps_max;
+  st_.qs_first_unsettled_t = ls_.qs_first_unsettled_t;
+  st_.failure_t = ls_.failure_t, st_.arrest_t = ls_.arrest_t, st_.rate_max = ls_.rate_max;
 }
 
 }  // namespace
 
 void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_event,
                  const ProgressFn& progress, RunResult& res, const RunOptions& o) {
-  Particles<2>& P = m.P();
-  const Scene& s = m.scene;
-  const CouplingSpec& cs = *s.coupling;
-  Mechanics& mech = *m.mech;
-  MechFields& F = mech.fields();
-  HeatKernel<2>& H = *m.heat;
-  HydraulicKernel* W = m.hydro.get();
-  const std::size_t n = P.n_real, Nm = F.mode.size();
-  const bool thermal = s.thermal;
-  const bool implicit_heat = s.integrator == "implicit";
-  const std::optional<QuasiStatic>& qs = cs.quasi_static;
-  const ImplicitHeatOptions heat_opt = implicit_heat_options(s);
-  const std::string wint = W ? s.hydraulic->integrator : "";
-  const bool undrained = wint == "implicit";
-  std::vector<double> und;
-  // the mechanics holds a pointer to und for the run only, also when the run throws
-  struct UndrainedGuard {
-    Mechanics& m;
-    ~UndrainedGuard() { m.set_undrained(nullptr); }
-  } guard{mech};
-  if (undrained) mech.set_undrained(&und);  // the undrained split (thm step below)
-  const MirrorMap mirrors = mirror_map(P, s.dx);
-  std::vector<double> r, Sr_old, T_old(n), div(n, 0.0);
-  std::vector<std::uint8_t> frozen_old;
-  std::vector<std::pair<double, double>> S_history;
-
-  LoopState ls;
-  long loading_steps = 0;
-  if (!o.restart.empty()) ls = load_checkpoint(m, o.restart);
-  H.properties();
-  if (W) {
-    W->update_state(P.T, H.Sr);
-    W->div_vs = div.data();
-    for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
-    mech.copy_partner_stress();
-  }
-  if (o.restart.empty()) {
-    // the stage before t = 0 carries the initial pore pressure; the heat/water set then
-    // follows the settled positions
-    loading_steps = prepare_coupled_initial_state(m);
-    // the stage's compaction is not a source of the pore water at t = 0
-    std::fill(F.ev_acc.begin(), F.ev_acc.end(), 0.0);
-    if (loading_steps > 0) {
-      sync_positions(m, mirrors);
-      rebuild_geometry(m);
-      H.properties();
-      if (W) W->update_state(P.T, H.Sr);
-    }
-    if (W) W->mass0 = W->water_mass(H.Sr);
-    ls.x_geom = P.x;
-    ls.V_geom = P.V;
-    ls.S = cs.scale_max;
-    ls.next_checkpoint = cs.checkpoint_interval > 0.0 ? cs.checkpoint_interval : INFINITY;
-  }
-  if (thermal) {
-    // particles beyond the real ones (walls, load and driven particles) keep T0
-    F.T_n.assign(Nm, kZeroCelsius + s.T0_C);
-    F.T_np1 = F.T_n;
-  }
-  // implicit water: the solid feels its undrained pore stiffness from t = 0 (not in the gravity
-  // stage above, which holds pl)
-  if (undrained) mech.set_pore_modulus(pore_modulus_bound(s));
-  const std::size_t fprobe = cs.failure ? probe_particle(m, cs.failure->probe) : 0;
-  if (o.restart.empty() && cs.failure) ls.u_prev[0] = F.u[0][fprobe], ls.u_prev[1] = F.u[1][fprobe];
-  S_history.emplace_back(ls.t, ls.S);
-  double t_heat = 0.0, t_water = 0.0, t_mech = 0.0, t_geom = 0.0, t_ckpt = 0.0;
-  double S_min = INFINITY, S_max = 0.0;
-  std::size_t k = 0;
-  while (k < times.size() && times[k] <= ls.t * (1.0 + 1e-14)) ++k;  // restart: events passed
-  res.steps = ls.steps;
-  while (k < times.size()) {
-    const double dtm_cfl = cs.dt_m > 0.0 ? cs.dt_m : mech.stable_dt();
-    double dt = qs ? cs.dt_h_max : std::min(cs.dt_h_max, ls.S * cs.mech_steps * dtm_cfl);
-    auto c0 = Clock::now();
-    if (thermal && implicit_heat) {
-      dt = implicit_heat_cap(m, r, dt);  // no stability limit; the scene's cap, if any
-    } else if (thermal) {
-      H.rate(r);
-      ++res.rhs_evals;
-      const StepLimits L = step_limits(m);
-      dt = cap_temperature_change(m, r, L.max_dT_K, std::min(dt, L.dt));
-    }
-    if (wint == "explicit") dt = std::min(dt, W->explicit_limit(m.h));
-    if (W && s.hydraulic->dt_max > 0.0) dt = std::min(dt, s.hydraulic->dt_max);
-    bool land = false;
-    if (ls.t + dt >= times[k] - 1e-12 * times[k]) {
-      dt = times[k] - ls.t;
-      land = true;
-    }
-    // heat: backward Euler in the enthalpy form, or explicit Euler in the apparent-capacity form
-    for (std::size_t i = 0; i < n; ++i) T_old[i] = P.T[i];
-    if (thermal) {
-      Sr_old = H.Sr;
-      if (W) frozen_old = W->frozen;
-      if (implicit_heat) {
-        implicit_heat_advance(P, m.nbr, m.geom, H, dt, heat_opt, m.heat_implicit);
-      } else {
-        for (std::size_t i = 0; i < n; ++i)
-          if (!P.fixed_T[i]) P.T[i] += dt * r[i] / H.C_app[i];
-        H.properties();
-      }
-      if (W) {
-        W->update_state(P.T, H.Sr);
-        W->set_phase_change(Sr_old, H.Sr, frozen_old, dt);
-      }
-    }
-    t_heat += seconds_since(c0);
-    if (undrained) {
-      W->begin_undrained(und);
-      for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];  // ponding may have changed pl
-      mech.copy_partner_stress();
-    }
-    c0 = Clock::now();
-    if (qs) {
-      // quasi-static: relax to equilibrium at the macro step's end temperatures
-      mech.begin_relaxation(qs->eta, qs->alpha);
-      long j = 0;
-      bool settled = false;
-      // the whole temperature change in the first step, none after it
-      if (thermal)
-        for (std::size_t i = 0; i < n; ++i) F.T_n[i] = T_old[i], F.T_np1[i] = P.T[i];
-      for (; j < qs->max_steps; ++j) {
-        mech.step(dtm_cfl);
-        if (thermal && j == 0) std::copy(P.T.begin(), P.T.begin() + std::int64_t(n), F.T_n.begin());
-        if (j + 1 >= qs->min_steps && mech.max_speed() < qs->v_tol) {
-          settled = true;
-          ++j;
-          break;
-        }
-      }
-      mech.end_relaxation();
-      ls.mech_steps += j;
-      ls.qs_steps_max = std::max(ls.qs_steps_max, j);
-      if (!settled) {
-        ++ls.qs_unsettled;
-        if (std::isnan(ls.qs_first_unsettled_t)) ls.qs_first_unsettled_t = ls.t + dt;
-      }
-    }
-    // mechanics: N_m steps of dt_m (time scaling S > 1), or real time at the CFL step
-    int nsub = qs ? 0 : cs.mech_steps;
-    double dtm = dtm_cfl;
-    if (!qs && dt <= nsub * dtm_cfl) {
-      nsub = std::max(1, int(std::ceil(dt / dtm_cfl - 1e-9)));
-      dtm = dt / nsub;
-    }
-    if (!qs) {
-      const double S = dt / (nsub * dtm);
-      S_min = std::min(S_min, S);
-      S_max = std::max(S_max, S);
-    }
-    for (int j = 0; j < nsub; ++j) {
-      if (thermal) {
-        const double f0 = double(j) / nsub, f1 = double(j + 1) / nsub;
-        for (std::size_t i = 0; i < n; ++i) {
-          F.T_n[i] = T_old[i] + f0 * (P.T[i] - T_old[i]);
-          F.T_np1[i] = T_old[i] + f1 * (P.T[i] - T_old[i]);
-        }
-      }
-      mech.step(dtm);
-    }
-    ls.mech_steps += nsub;
-    t_mech += seconds_since(c0);
-    // pore water with the solid's volume change over the macro step (physical clock)
-    c0 = Clock::now();
-    if (W) {
-      for (std::size_t i = 0; i < n; ++i) div[i] = undrained ? 0.0 : F.ev_acc[i] / dt;
-      if (undrained) W->end_undrained(F.pl);  // the flow starts from the undrained pressures
-      if (wint == "tpi")
-        W->tpi_step(dt);
-      else if (wint == "implicit")
-        W->implicit_step(dt);
-      else
-        W->explicit_step(dt);
-      if (s.hydraulic->shepard_every > 0 && (ls.steps + 1) % s.hydraulic->shepard_every == 0)
-        W->shepard();
-      for (std::size_t i = 0; i < n; ++i) F.pl[i] = W->pl[i];
-      mech.copy_partner_stress();
-    }
-    std::fill(F.ev_acc.begin(), F.ev_acc.end(), 0.0);
-    t_water += seconds_since(c0);
-    // geometry of the heat and water kernels
-    c0 = Clock::now();
-    sync_positions(m, mirrors);
-    double moved2 = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ex = P.x[0][i] - ls.x_geom[0][i], ey = P.x[1][i] - ls.x_geom[1][i];
-      moved2 = std::max(moved2, ex * ex + ey * ey);
-    }
-    if (moved2 > std::pow(cs.geometry_refresh_over_dx * s.dx, 2)) {
-      rebuild_geometry(m);
-      ls.x_geom = P.x;
-      ls.V_geom = P.V;
-      ++ls.rebuilds;
-    }
-    t_geom += seconds_since(c0);
-    ++ls.steps;
-    res.steps = ls.steps;
-    ls.t = land ? times[k] : ls.t + dt;
-    check_state(m, ls.t, cs.runaway_velocity);
-    // the time scaling follows the kinetic energy of the mechanics
-    if (!qs && cs.adaptive.v_rms > 0.0) {
-      double e2 = 0.0, mass = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        e2 += F.m[i] * (F.v[0][i] * F.v[0][i] + F.v[1][i] * F.v[1][i]);
-        mass += F.m[i];
-      }
-      const double v_rms = std::sqrt(e2 / mass);
-      const double S_old = ls.S;
-      if (v_rms > cs.adaptive.v_rms) {
-        ls.S = std::max(cs.scale_min, 0.5 * ls.S);
-        ls.quiet = 0;
-      } else if (v_rms < 0.25 * cs.adaptive.v_rms && ++ls.quiet >= cs.adaptive.quiet_steps) {
-        ls.S = std::min(cs.scale_max, cs.adaptive.grow * ls.S);
-        ls.quiet = 0;
-      }
-      if (ls.S != S_old) S_history.emplace_back(ls.t, ls.S);
-    }
-    // failure and arrest from the probe's displacement rate on the physical clock
-    if (cs.failure) {
-      const double du = std::hypot(F.u[0][fprobe] - ls.u_prev[0], F.u[1][fprobe] - ls.u_prev[1]);
-      const double rate = du / dt;
-      ls.u_prev[0] = F.u[0][fprobe], ls.u_prev[1] = F.u[1][fprobe];
-      ls.rate_max = std::max(ls.rate_max, rate);
-      if (std::isnan(ls.failure_t) && rate > cs.failure->rate) ls.failure_t = ls.t;
-      if (!std::isnan(ls.failure_t) && std::isnan(ls.arrest_t) && rate < cs.failure->arrest_rate)
-        ls.arrest_t = ls.t;
-    }
-    if (!o.out_dir.empty() && ls.t >= ls.next_checkpoint * (1.0 - 1e-12)) {
-      c0 = Clock::now();
-      const std::filesystem::path dir = std::filesystem::path(o.out_dir) / "checkpoints";
-      std::filesystem::create_directories(dir);
-      while (ls.next_checkpoint <= ls.t * (1.0 + 1e-12))
-        ls.next_checkpoint += cs.checkpoint_interval;
-      save_checkpoint(m, ls, (dir / checkpoint_name(ls.t)).string());
-      t_ckpt += seconds_since(c0);
-    }
-    fire_events(ls.t, res.steps, times, k, on_event, progress);
-  }
-  res.sim_time = ls.t;
-  if (W) W->wall_s += t_water;
-  CoupledStats& st = res.coupled;
-  st.loading_steps = loading_steps;
-  st.restarted_from = o.restart;
-  st.mech_steps = ls.mech_steps;
-  st.S_min = S_min, st.S_max = S_max;
-  st.S_history = S_history;
-  st.rebuilds = ls.rebuilds;
-  st.t_heat = t_heat, st.t_water = t_water, st.t_mech = t_mech, st.t_geom = t_geom;
-  st.t_ckpt = t_ckpt;
-  st.qs_unsettled = ls.qs_unsettled, st.qs_steps_max = ls.qs_steps_max;
-  st.qs_first_unsettled_t = ls.qs_first_unsettled_t;
-  st.failure_t = ls.failure_t, st.arrest_t = ls.arrest_t, st.rate_max = ls.rate_max;
+  CoupledLoop loop(m, o, res);
+  loop.run(times, on_event, progress);
 }
 
 }  // namespace casmf::sph

@@ -39,10 +39,8 @@ void run_coupled(Model& m, const std::vector<double>& times, const EventFn& on_e
 // Thermal-only scenes with the backward-Euler heat step (implicit_heat.hpp).
 void run_implicit_heat(Model& m, const std::vector<double>& times, const EventFn& on_event,
                        const ProgressFn& progress, RunResult& res);
-// The implicit heat step's options from the scene, and the step dt shortened by the scene's
-// max_dT_K cap on the explicit-rate estimate (properties() at the current state; r: scratch).
+// The implicit heat step's options from the scene.
 ImplicitHeatOptions implicit_heat_options(const Scene& s);
-double implicit_heat_cap(Model& m, std::vector<double>& r, double dt);
 void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,
                const ProgressFn& progress, RunResult& res);
 

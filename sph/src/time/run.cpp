@@ -102,9 +102,9 @@ void run_time_loop(Model& m, const std::vector<double>& times, const EventFn& on
     run_coupled(m, times, on_event, progress, res, o);
   } else if (s.hydraulic) {
     run_rigid_thm(m, times, on_event, progress, res);
-  } else if (s.integrator == "cvode") {
+  } else if (s.integrator == HeatIntegrator::cvode) {
     run_cvode(m, times, on_event, progress, res);
-  } else if (s.integrator == "implicit") {
+  } else if (s.integrator == HeatIntegrator::implicit) {
     run_implicit_heat(m, times, on_event, progress, res);
   } else {
     run_explicit(m, times, on_event, progress, res);

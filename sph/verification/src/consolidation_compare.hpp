@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "casmf/sph/verification/consolidation_reference.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/consolidation_reference.hpp"
 
 namespace casmf::sph {
 

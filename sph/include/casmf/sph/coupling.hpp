@@ -1,4 +1,4 @@
-// The coupled thermo-hydro-mechanical time integration (design/sph-thm.md section 5): scene keys
+// The coupled thermo-hydro-mechanical time integration (docs/sph-model.md section 11): scene keys
 // of the "coupling" object and the double-scale clock. A macro step advances temperature and
 // pore pressure by dt_h; inside it the mechanics takes N_m leap-frog steps of dt_m (the solid
 // CFL step unless given) with the thermal field interpolated across the macro step and pl held.
@@ -20,9 +20,9 @@ struct ConsolidationReferenceSpec {
   double scale_T_K = 1.0;    // default: the temperature step
 };
 
-// Automatic time scaling (design page section 5): S is halved (down to time_scaling_min) after
-// a macro step whose rms particle velocity of the mechanics exceeds v_rms, and grown by `grow`
-// (up to time_scaling_max) after quiet_steps macro steps below v_rms / 4.
+// Automatic time scaling (docs/sph-model.md section 11.2): S is halved (down to time_scaling_min)
+// after a macro step whose rms particle velocity of the mechanics exceeds v_rms, and grown by
+// `grow` (up to time_scaling_max) after quiet_steps macro steps below v_rms / 4.
 struct AdaptiveScaling {
   double v_rms = 0.0;  // m/s (mechanics clock); 0: off (S = time_scaling_max throughout)
   double grow = 1.5;
@@ -61,6 +61,5 @@ struct CouplingSpec {
   double runaway_velocity = 1e3;     // m/s: a faster particle stops the run
   std::optional<ConsolidationReferenceSpec> reference;
 };
-
 
 }  // namespace casmf::sph

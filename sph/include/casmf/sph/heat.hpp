@@ -1,8 +1,8 @@
 // The heat kernel: one gather over particle pairs giving the energy rate (W/m^3) of each real
 // particle,
 //   rate_i = div(lambda grad T)_i - (rho c)_adv q_w . grad T_i + D_T,i + sources_i,
-// (design/sph-thm.md section 2: the paper's printed diffusion sign is wrong). Temperature then
-// follows from C_app dT/dt = rate (apparent heat capacity) or de/dt = rate (enthalpy form).
+// (docs/sph-model.md sections 3.1 and 13: the paper's printed diffusion sign is wrong). Temperature
+// then follows from C_app dT/dt = rate (apparent heat capacity) or de/dt = rate (enthalpy form).
 #pragma once
 #include <array>
 #include <cmath>
@@ -18,7 +18,7 @@ struct HeatOptions {
   bool first_order_correction = true;  // eq. 53's gradient term (off for the symmetric form)
   bool advection = false;
   std::array<double, D> q{};      // Darcy flux (m/s), or seepage velocity if seepage_velocity
-  bool seepage_velocity = false;  // multiply q by n Sr per particle (design page, section 2)
+  bool seepage_velocity = false;  // multiply q by n Sr per particle (docs/sph-model.md section 3.5)
   bool stabilise = false;         // D_T of eqs. 71-74
   double delta0 = 0.1;
   double h = 0.0, dx = 0.0;

@@ -4,10 +4,10 @@
 //   s = -n (1 - eta) Ti dT/dt - f div v_s,   eta = rho_i / rho_l,   f = Sr + eta Si (frozen), 1,
 // k the hydraulic conductivity (m/s), E the first-order correction of eq. 53. Pair
 // coefficients A_ij = 4 k_i k_j / (k_i + k_j) lw_ij (harmonic mean, the heat kernel's form).
-// Three updates: explicit Euler, the three-point integration (TPI, eqs. 76-78, design page),
-// and backward Euler with one sparse linear solve per step (hydraulic_implicit.cpp), which has
-// no step limit.
-// div v_s is an optional per-real-particle array (1/s) set by the mechanics; null: rigid.
+// Three updates: explicit Euler, the three-point integration (TPI, eqs. 76-78, docs/sph-model.md
+// section 6.2), and backward Euler with one sparse linear solve per step (hydraulic_implicit.cpp),
+// which has no step limit. div v_s is an optional per-real-particle array (1/s) set by the
+// mechanics; null: rigid.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -43,7 +43,8 @@ class HydraulicKernel {
   // incomplete LU, SparseLU if both stall); no step limit.
   void implicit_step(double dt);
   void shepard();
-  // Largest stable explicit step C_CFL * min gamma_w C h^2 / k (design page, corrected eq. 64).
+  // Largest stable explicit step C_CFL * min gamma_w C h^2 / k (docs/sph-model.md section 6.1,
+  // corrected eq. 64).
   double explicit_limit(double h) const;
   // Water + ice mass of the real particles, kg per m depth: n (rho_l Sr + rho_i Si) plus the
   // water stored by compressibility, rho_l sum of V C dpl accumulated step by step (the

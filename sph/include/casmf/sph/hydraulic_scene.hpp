@@ -1,4 +1,4 @@
-// Scene keys of the "hydraulic" physics (pore water, design/sph-thm.md section 3), read from the
+// Scene keys of the "hydraulic" physics (pore water, docs/sph-model.md section 5), read from the
 // scene's "hydraulic" object by read_hydraulic (docs/sph-scenes.md, "Hydraulic physics").
 #pragma once
 #include <optional>
@@ -33,8 +33,12 @@ struct HydraulicReferenceSpec {
   double dt_s = 0.0;  // reference step; 0: end / 20000
 };
 
+// hydraulic.integrator: explicit Euler, the three-point integration, or backward Euler.
+enum class WaterIntegrator { explicit_step, tpi, implicit };
+const char* name(WaterIntegrator i);  // the scene file's name
+
 struct HydraulicSpec {
-  std::string integrator = "tpi";   // tpi | explicit | implicit
+  WaterIntegrator integrator = WaterIntegrator::tpi;
   double alpha = 0.5;               // TPI extrapolation factor
   int sweeps = 1;                   // TPI relaxation sweeps per step (rigid scenes)
   bool tpi_storage_pstar = false;   // true: the printed eq. 76 storage C p*_i / dt
@@ -66,6 +70,5 @@ struct HydraulicSpec {
   double gamma_w() const { return rho_l * g; }
   double head_gamma() const { return elevation_head ? gamma_w() : 0.0; }
 };
-
 
 }  // namespace casmf::sph

@@ -1,5 +1,5 @@
 // Cubic spline kernel (paper eq. 54 with the corrected first branch 2/3 - q^2 + q^3/2, see
-// design/sph-thm.md section 1); support radius 2h, h = 1.2 dx by default.
+// docs/sph-model.md section 2.1); support radius 2h, h = 1.2 dx by default.
 #pragma once
 #include <numbers>
 

@@ -1,4 +1,4 @@
-// Mechanics of the SPH solver (design/sph-thm.md sections 4-6): momentum in mass form with
+// Mechanics of the SPH solver (docs/sph-model.md sections 7-9): momentum in mass form with
 // Monaghan artificial viscosity, Gray-Monaghan artificial stress, global damping and gravity;
 // the velocity gradient from the corrected gradient, strain increment and spin, Jaumann rotation
 // of sigma*, one constitutive call per particle per step (CASM-F through libcasmf, or linear

@@ -1,4 +1,4 @@
-// SPH operators on a fixed neighbour list (paper eqs. 51-53, design/sph-thm.md section 1).
+// SPH operators on a fixed neighbour list (paper eqs. 51-53, docs/sph-model.md section 2).
 // The pair geometry (kernel gradients, corrected or not) is computed once per neighbour build
 // and reused by every physics kernel: rigid scenes build it once.
 #pragma once

@@ -14,6 +14,14 @@ namespace casmf::sph {
 
 enum class Side { x_min = 0, x_max = 1, y_min = 2, y_max = 3 };
 
+// time.integrator: explicit (scheme euler or ssprk3), cvode (BDF, thermal-only scenes) or
+// implicit (backward Euler in the enthalpy form); time.scheme of the explicit integrator.
+enum class HeatIntegrator { explicit_step, cvode, implicit };
+enum class HeatScheme { euler, ssprk3 };
+// The scene file's name of each (summary.json and --check print it).
+const char* name(HeatIntegrator i);
+const char* name(HeatScheme s);
+
 struct MechanicalSpec;  // mechanics.hpp
 struct CouplingSpec;    // coupling.hpp
 
@@ -101,11 +109,11 @@ struct Scene {
   double cfl = 0.1;
   double max_dT_K = 0.0;  // cap on |dT| per explicit step; <= 0: a quarter of the band width
                           // (implicit: a cap on the explicit-rate estimate only if > 0)
-  std::string integrator = "explicit";  // explicit | cvode | implicit (backward Euler)
-  double dt_s = 0.0;                    // the implicit heat step of rigid scenes (s)
-  double newton_tol_K = 1e-6;           // implicit heat: Newton correction at convergence
-  std::string scheme = "euler";         // explicit scheme: euler | ssprk3
-  double rk3_factor = 1.0;              // SSP-RK3 step as a multiple of the CFL step
+  HeatIntegrator integrator = HeatIntegrator::explicit_step;
+  double dt_s = 0.0;                      // the implicit heat step of rigid scenes (s)
+  double newton_tol_K = 1e-6;             // implicit heat: Newton correction at convergence
+  HeatScheme scheme = HeatScheme::euler;  // of the explicit integrator
+  double rk3_factor = 1.0;                // SSP-RK3 step as a multiple of the CFL step
   double rtol = 1e-6, atol_K = 1e-8;
   std::vector<double> output_times;
   double probe_interval_s = 0.0;

@@ -54,12 +54,9 @@ struct StepLimits {
   double dt = INFINITY;          // C_CFL min(heat, advection)
   std::string binding = "heat";  // which limit binds
 };
-// Limits at the current state (properties() must have been called).
+// The explicit heat limits at the current state (properties() must have been called); the
+// step planner (step_plan.hpp) joins them with the others.
 StepLimits step_limits(const Model& m);
-// dt shortened so that the explicit-rate estimate dt |r_i| / C_app,i of no free particle's change
-// exceeds cap_K (r: the heat kernel's rate at the current state; an infinite cap leaves dt).
-double cap_temperature_change(const Model& m, const std::vector<double>& r, double cap_K,
-                              double dt);
 
 struct RunResult;
 
@@ -77,10 +74,10 @@ class RunMonitor {
 };
 
 struct RunOptions {
-  std::string out_dir;            // empty: no files
-  bool progress = true;           // progress line on stderr for long runs
-  std::vector<std::string> argv;  // for provenance
-  std::string restart;            // coupled scenes: continue from this checkpoint
+  std::string out_dir;                // empty: no files
+  bool progress = true;               // progress line on stderr for long runs
+  std::vector<std::string> argv;      // for provenance
+  std::string restart;                // coupled scenes: continue from this checkpoint
   std::vector<RunMonitor*> monitors;  // not owned
 };
 
@@ -126,6 +123,5 @@ double total_enthalpy(const Model& m);
 // Interpolated field at a point: the particle value when a particle sits on it, otherwise the
 // Shepard-normalised kernel sum over all particles.
 double interpolate(const Model& m, const std::vector<double>& f, double x, double y);
-
 
 }  // namespace casmf::sph

@@ -1,4 +1,4 @@
-// Reference solutions of the verification scenes (design/sph-thm.md section 7).
+// Reference solutions of the verification scenes (the cases of docs/sph-heat-results.md).
 #pragma once
 #include <functional>
 #include <vector>

@@ -1,0 +1,261 @@
+// `casmf bench sph` (work-precision of the heat scenes, heat-kernel speed) and
+// `casmf bench sph-mechanics` (particle-steps per second of the CASM-F mechanical step).
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "casmf/io/output.hpp"
+#include "casmf/io/plot.hpp"
+#include "casmf/sph/mechanics.hpp"
+#include "casmf/sph/scene_json.hpp"
+#include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/profile_reference.hpp"
+#include "cli.hpp"
+
+namespace casmf::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void set_threads(const Args& a) {
+  if (!a.options.count("threads")) return;
+  const int n = std::stoi(a.options.at("threads"));
+  if (n < 1) throw UsageError("--threads: expected a positive integer");
+  omp_set_num_threads(n);
+}
+
+// Bytes per real particle held by the particle arrays, neighbour list, pair geometry and the
+// heat kernel's work arrays.
+double memory_per_particle(const sph::Model& m) {
+  const auto& P = m.P();
+  auto b = [](const auto& v) { return double(v.capacity() * sizeof(v[0])); };
+  double t = 0.0;
+  for (const auto& x : P.x) t += b(x);
+  t += b(P.V) + b(P.kind) + b(P.source) + b(P.material) + b(P.T) + b(P.lambda) + b(P.fixed_T) +
+       b(P.mirror_sign) + b(P.mirror_offset);
+  t += b(m.nbr.offset) + b(m.nbr.index);
+  t += b(m.geom.gw) + b(m.geom.vf) + b(m.geom.lw) + b(m.geom.S) + b(m.geom.shepard) +
+       b(m.geom.fallback);
+  t += b(m.heat->C_eff) + b(m.heat->C_app) + b(m.heat->Sr) + b(m.heat->grad);
+  return t / double(P.n_real);
+}
+
+// A square of n x n particles with zero-flux mirrors, a temperature-dependent conductivity.
+nlohmann::json square_scene(int n) {
+  const double dx = 0.01, L = n * dx;
+  return {{"dx_m", dx},
+          {"physics", {"thermal"}},
+          {"materials",
+           {{"m",
+             {{"rho_c_J_m3K", 2e6}, {"lambda_W_mK", {{"type", "exp"}, {"a", 1.0}, {"b", 0.05}}}}}}},
+          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
+          {"boundaries",
+           {{{"side", "x_min"}, {"condition", "temperature"}, {"T_C", -5.0}},
+            {{"side", "x_max"}, {"condition", "zero_flux"}},
+            {{"side", "y_min"}, {"condition", "zero_flux"}},
+            {{"side", "y_max"}, {"condition", "zero_flux"}}}},
+          {"initial", {{"T_C", 2.0}}},
+          {"time", {{"end_s", 1.0}}}};
+}
+
+struct KernelRate {
+  double rate_only = 0, full_step = 0;  // particle-steps per second
+};
+
+KernelRate heat_kernel_rate(sph::Model& m, double seconds) {
+  auto& H = *m.heat;
+  std::vector<double> r;
+  const double n = double(m.P().n_real);
+  KernelRate k;
+  H.properties();
+  H.rate(r);  // warm-up
+  for (int pass = 0; pass < 2; ++pass) {
+    long reps = 0;
+    const auto t0 = Clock::now();
+    double el = 0.0;
+    while (el < seconds) {
+      if (pass == 1) H.properties();
+      H.rate(r);
+      ++reps;
+      el = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    (pass == 0 ? k.rate_only : k.full_step) = reps * n / el;
+  }
+  return k;
+}
+
+struct WPRow {
+  std::string scene, method;
+  double dx = 0, tol = 0;
+  std::size_t particles = 0;
+  long steps = 0;
+  double wall = 0, e2 = 0, einf = 0;
+};
+
+int bench_sph(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
+  set_threads(a);
+  const std::string out = a.option("out", "out/bench/sph");
+  const double secs = std::stod(a.option("seconds", "1.0"));
+  const bool full = a.flag("full"), quick = a.flag("quick");
+  make_output_dir(out);
+  std::vector<WPRow> rows;
+  auto one = [&](const std::string& name, const std::string& method, double dx, double tol) {
+    sph::SceneOverrides o;
+    o.vtu = false;
+    if (dx > 0) o.dx = dx;
+    if (method == "cvode") {
+      o.integrator = "cvode";
+      o.rtol = tol;
+    }
+    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
+    sph::RunOptions ro;
+    ro.progress = true;
+    const sph::RunResult r = sph::run_with_references(*m, ro);
+    WPRow w{name,
+            method,
+            m->scene.dx,
+            tol,
+            m->P().n_real,
+            r.steps,
+            r.wall_s,
+            r.errors.back().e_2,
+            r.errors.back().e_inf};
+    std::printf(
+        "%-28s %-8s dx %-6g tol %-6g particles %7zu steps %7ld wall %8.3f s  e_2 %.3e  e_inf "
+        "%.3e\n",
+        name.c_str(), method.c_str(), w.dx, tol, w.particles, w.steps, w.wall, w.e2, w.einf);
+    std::fflush(stdout);
+    rows.push_back(w);
+  };
+  const std::vector<double> dxs =
+      quick ? std::vector<double>{0.04, 0.02} : std::vector<double>{0.04, 0.02, 0.01, 0.005};
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
+    for (double dx : dxs) one(n, "explicit", dx, 0.0);
+  for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
+    for (double tol : {1e-4, 1e-6, 1e-8}) one(n, "cvode", 0.01, tol);
+  for (const char* n :
+       {"advection_diffusion_pe028", "advection_diffusion_pe05", "advection_diffusion_pe12"})
+    for (double dx : dxs) {
+      if (dx < 0.01 && !full) continue;  // 86,400 particles: --full only
+      one(n, "explicit", dx, 0.0);
+    }
+  std::ostringstream csv;
+  csv.precision(8);
+  csv << "scene,method,dx_m,tolerance,particles,steps,wall_s,e_2,e_inf\n";
+  for (const WPRow& w : rows)
+    csv << w.scene << "," << w.method << "," << w.dx << "," << w.tol << "," << w.particles << ","
+        << w.steps << "," << w.wall << "," << w.e2 << "," << w.einf << "\n";
+  const std::string path = (std::filesystem::path(out) / "work_precision.csv").string();
+  write_file_atomic(path, csv.str());
+  std::printf("written %s\n", path.c_str());
+
+  // heat kernel alone at 1e4 and 1e5 particles, 1 and 2 threads
+  std::ostringstream rates;
+  rates << "particles,threads,neighbours_mean,bytes_per_particle,rate_particle_steps_per_s,"
+           "step_particle_steps_per_s\n";
+  const int max_threads = omp_get_max_threads();
+  for (int n : {100, 316}) {
+    auto m = sph::build_model(sph::scene_from_json(square_scene(n), "bench-square", {}));
+    const double mem = memory_per_particle(*m);
+    for (int t : {1, 2}) {
+      omp_set_num_threads(t);
+      const KernelRate k = heat_kernel_rate(*m, secs);
+      std::printf(
+          "heat kernel: %6zu particles, %d thread(s), %.1f neighbours: %.3g particle-steps/s "
+          "(rate), %.3g (properties + rate); %.0f bytes/particle\n",
+          m->P().n_real, t, m->nbr.mean(), k.rate_only, k.full_step, mem);
+      rates << m->P().n_real << "," << t << "," << m->nbr.mean() << "," << mem << "," << k.rate_only
+            << "," << k.full_step << "\n";
+    }
+  }
+  omp_set_num_threads(max_threads);
+  write_file_atomic((std::filesystem::path(out) / "heat_kernel_rates.csv").string(), rates.str());
+
+  // the figure: a script beside the code that wrote the data
+  run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_work_precision.py",
+           {path, (std::filesystem::path(out) / "work_precision.png").string()});
+  return 0;
+}
+
+const BenchRegistrar sph_bench({"sph", "bench sph [--out DIR] [--quick] [--full] [--seconds S]",
+                                "work-precision of the heat scenes and heat-kernel speed",
+                                bench_sph});
+
+// ---- casmf bench sph-mechanics ----
+
+// An n x n CASM-F element (Table 3, S1) inside 3 driven layers, sheared at 10 1/s.
+nlohmann::json shear_square(int n, double skin) {
+  const double dx = 0.01, L = n * dx;
+  return {{"dx_m", dx},
+          {"physics", {"mechanical"}},
+          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
+          {"mechanical",
+           {{"materials",
+             {{"m",
+               {{"model", "casm-f"}, {"file", data_dir() + "/params/table3.json"}, {"Sr", 0.75}}}}},
+            {"initial", {{"b", {{"p_star_Pa", 1.5e5}, {"si_Pa", 1.2e6}}}}},
+            {"neighbour_skin_over_dx", skin},
+            {"driven", {{{"body", "b"}, {"gradient_1_s", {0.0, 10.0, 0.0, 0.0}}}}}}},
+          {"time", {{"end_s", 1.0}}}};
+}
+
+int bench_sph_mechanics(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "steps"}, {"quick"});
+  const std::string out = a.option("out", "out/bench/sph_mechanics");
+  const bool quick = a.flag("quick");
+  make_output_dir(out);
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "particles,threads,skin_over_dx,steps,rebuilds,wall_s,particle_steps_per_s,neighbours_s,"
+         "gradient_s,constitutive_s,momentum_s,update_s\n";
+  const int max_threads = omp_get_max_threads();
+  std::vector<int> sizes = {100};
+  if (!quick) sizes.push_back(316);
+  for (int n : sizes)
+    for (double skin : {0.3, -1.0})
+      for (int t : {1, 2}) {
+        if (skin < 0 && n > 100) continue;
+        omp_set_num_threads(t);
+        const std::string file = data_dir() + "/scenes/bench_shear.json";
+        auto m = sph::build_model(sph::scene_from_json(shear_square(n, skin), file, {}));
+        sph::Mechanics mech(*m);
+        const long steps = std::stol(a.option("steps", n > 100 ? "10" : "40"));
+        const double dt = mech.stable_dt();
+        mech.step(dt);  // warm-up
+        const sph::MechTimers t0 = mech.timers();
+        const auto c0 = Clock::now();
+        for (long k = 0; k < steps; ++k) mech.step(dt);
+        const double wall = std::chrono::duration<double>(Clock::now() - c0).count();
+        const sph::MechTimers& t1 = mech.timers();
+        const double N = double(m->P().size()), rate = steps * N / wall;
+        std::printf(
+            "mechanics: %7.0f particles, %d thread(s), skin %4.1f dx: %.3g particle-steps/s; "
+            "s: neighbours %.3f (%ld builds), gradient %.3f, constitutive %.3f, momentum "
+            "%.3f, update %.3f\n",
+            N, t, skin, rate, t1.neighbours - t0.neighbours, t1.rebuilds - t0.rebuilds,
+            t1.gradient - t0.gradient, t1.constitutive - t0.constitutive, t1.momentum - t0.momentum,
+            t1.update - t0.update);
+        std::fflush(stdout);
+        csv << N << "," << t << "," << skin << "," << steps << "," << t1.rebuilds - t0.rebuilds
+            << "," << wall << "," << rate << "," << t1.neighbours - t0.neighbours << ","
+            << t1.gradient - t0.gradient << "," << t1.constitutive - t0.constitutive << ","
+            << t1.momentum - t0.momentum << "," << t1.update - t0.update << "\n";
+      }
+  omp_set_num_threads(max_threads);
+  write_file_atomic((std::filesystem::path(out) / "mechanics_rates.csv").string(), csv.str());
+  return 0;
+}
+
+const BenchRegistrar sph_mech_bench({"sph-mechanics",
+                                     "bench sph-mechanics [--out DIR] [--quick] [--steps N]",
+                                     "particle-steps per second of the CASM-F mechanical step",
+                                     bench_sph_mechanics});
+
+}  // namespace
+}  // namespace casmf::cli

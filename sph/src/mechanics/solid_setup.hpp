@@ -1,0 +1,19 @@
+// The solid's extra particles and initial fields (internal to casmf_sph; solid_setup.cpp).
+#pragma once
+#include <vector>
+
+#include "casmf/sph/mechanics.hpp"
+
+namespace casmf::sph {
+
+// Adds the driven rings, walls and load layers to P (kind dummy) with their modes, normals,
+// loaded flags, partners (the nearest body particle) and bodies; body holds the body of every
+// particle on return.
+void add_solid_particles(Particles<2>& P, MechFields& F, std::vector<int>& body, const Scene& s,
+                         const MechanicalSpec& spec);
+// Mass, density, velocity (driven gradients included), suction, stress and CASM-F state of
+// every particle.
+void initial_solid_fields(const Particles<2>& P, MechFields& F, const std::vector<int>& body,
+                          const Scene& s, const MechanicalSpec& spec);
+
+}  // namespace casmf::sph
