@@ -72,7 +72,7 @@ add_test(NAME install.consumer
                  -DWORK=${CMAKE_BINARY_DIR}/install_test
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer.cmake)
 
-# The thaw-mechanism closed forms (docs/thaw-mechanism.md): their own executable for now.
+# The thaw-mechanism closed forms (docs/thaw-mechanism.md), in casmf_sph_verification.
 add_subdirectory(thaw)
 # The C interface and the UMAT (tests/interfaces).
 if(TARGET casmf_c)

@@ -14,7 +14,7 @@
 
 #include "casmf/integrate.hpp"
 #include "casmf/io/material.hpp"
-#include "thaw_closed_forms.hpp"
+#include "casmf/sph/verification/thaw_closed_forms.hpp"
 
 using namespace casmf::sph::verification;
 

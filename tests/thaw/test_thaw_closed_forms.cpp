@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "thaw_closed_forms.hpp"
+#include "casmf/sph/verification/thaw_closed_forms.hpp"
 
 using namespace casmf::sph::verification;
 

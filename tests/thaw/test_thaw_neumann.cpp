@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "casmf/sph/reference.hpp"
-#include "thaw_closed_forms.hpp"
+#include "casmf/sph/verification/reference.hpp"
+#include "casmf/sph/verification/thaw_closed_forms.hpp"
 
 using namespace casmf::sph::verification;
 

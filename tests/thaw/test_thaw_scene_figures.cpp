@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "thaw_closed_forms.hpp"
+#include "casmf/sph/verification/thaw_closed_forms.hpp"
 
 using namespace casmf::sph::verification;
 

@@ -1,6 +1,6 @@
 // Closed forms of the thaw mechanism; the equations and their derivations are in
 // docs/thaw-mechanism.md (sections 2-5).
-#include "thaw_closed_forms.hpp"
+#include "casmf/sph/verification/thaw_closed_forms.hpp"
 
 #include <cmath>
 #include <numbers>
