@@ -34,8 +34,9 @@ LinearPart assemble(const Particles<2>& P, const NeighbourList& L, const PairGeo
   for (const HeatSource& b : H.sources()) {  // the faces with a flux or Robin input
     if (P.fixed_T[b.i]) continue;
     if (b.robin) {
-      lp.d0[b.i] += b.h_c * b.area_over_volume;
-      lp.r0[b.i] += b.h_c * b.T_env * b.area_over_volume;
+      const double h = b.h_eff(k[b.i]);
+      lp.d0[b.i] += h * b.area_over_volume;
+      lp.r0[b.i] += h * b.T_env * b.area_over_volume;
     } else {
       lp.r0[b.i] += b.q * b.area_over_volume;
     }

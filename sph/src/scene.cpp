@@ -252,13 +252,16 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
       t.fail("latent_heat", "expected \"apparent\" or \"enthalpy\", got \"" + lh + "\"");
     if (t.has("free_surface")) {
       const JsonReader f = t.object("free_surface");
-      f.only({"T_C", "threshold"});
+      f.only({"T_C", "threshold", "h_W_m2K"});
       s.free_surface = true;
       s.free_surface_T_C = req_number(f, "T_C", "the free-surface temperature (degC)");
       s.free_surface_threshold =
           f.number("threshold", "the Shepard-sum threshold of the free surface (-)", 0.84);
       if (!(s.free_surface_threshold > 0.0 && s.free_surface_threshold < 1.0))
         f.fail("threshold", "expected 0 < threshold < 1 (-)");
+      if (f.has("h_W_m2K"))
+        s.free_surface_h_W_m2K =
+            req_positive(f, "h_W_m2K", "the heat-transfer coefficient (W/m^2/K)");
     }
   }
 

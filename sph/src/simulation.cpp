@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,37 @@
 
 namespace casmf::sph {
 
+namespace {
+
+// The Robin face of detected surface particle i. The outward normal is the direction away from
+// the kernel-weighted centroid of its neighbours; the particle carries one lattice column of the
+// surface (one row where the surface is steeper than 45 degrees), a face of dx / max(|n_x|, |n_y|)
+// over its volume dx^2, at the mean distance of such a column's top particle from the face,
+// max(|n_x|, |n_y|) dx / 2 (half a spacing on a flat surface).
+HeatSource surface_robin(const Model& m, std::size_t i) {
+  const Particles<2>& P = m.P();
+  double c[2] = {0.0, 0.0};
+  for (std::int64_t k = m.nbr.offset[i]; k < m.nbr.offset[i + 1]; ++k) {
+    const std::int32_t j = m.nbr.index[k];
+    const double dx = P.x[0][j] - P.x[0][i], dy = P.x[1][j] - P.x[1][i];
+    const double w = P.V[j] * m.kernel.W(std::hypot(dx, dy));
+    c[0] += w * dx;
+    c[1] += w * dy;
+  }
+  const double cn = std::hypot(c[0], c[1]);
+  const double n_max = cn > 0.0 ? std::max(std::abs(c[0]), std::abs(c[1])) / cn : 1.0;
+  HeatSource hs;
+  hs.i = std::int32_t(i);
+  hs.area_over_volume = 1.0 / (m.scene.dx * n_max);
+  hs.robin = true;
+  hs.h_c = m.scene.free_surface_h_W_m2K;
+  hs.T_env = kZeroCelsius + m.scene.free_surface_T_C;
+  hs.depth = 0.5 * m.scene.dx * n_max;
+  return hs;
+}
+
+}  // namespace
+
 std::unique_ptr<Model> build_model(const Scene& s) {
   auto m = std::make_unique<Model>();
   m->scene = s;
@@ -34,12 +66,17 @@ std::unique_ptr<Model> build_model(const Scene& s) {
   go.max_condition = s.max_condition;
   m->geom = build_geometry(P, m->nbr, m->kernel, go);
   if (s.free_surface) {
-    // T-b: prescribed temperature on detected surface particles
+    // T-b: prescribed temperature on detected surface particles, or with h_W_m2K a Robin
+    // exchange q = h (T_C - T) through the face each of them carries (docs/sph-scenes.md)
     for (std::size_t i = 0; i < P.n_real; ++i)
       if (m->geom.shepard[i] < s.free_surface_threshold) {
+        ++m->n_free_surface;
+        if (s.free_surface_h_W_m2K > 0.0) {
+          m->built.sources.push_back(surface_robin(*m, i));
+          continue;
+        }
         P.fixed_T[i] = 1;
         P.T[i] = kZeroCelsius + s.free_surface_T_C;
-        ++m->n_free_surface;
       }
   }
   HeatOptions<2> ho;

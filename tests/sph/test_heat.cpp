@@ -140,6 +140,33 @@ TEST(Boundary, FreeSurfaceDetectedOnTheOpenEdgesOnly) {
   EXPECT_EQ(n, std::size_t(20 + 10 + 10 - 2));
 }
 
+// thermal.free_surface with h_W_m2K: a Robin exchange through the detected surface instead of a
+// held temperature, with the half spacing between particle and face conducted in series
+// (h_eff = h / (1 + h dx / (2 lambda)); docs/sph-scenes.md). The flat top of a box carries one
+// face of its width; explicit and implicit heat take the same energy in the first second.
+TEST(Boundary, FreeSurfaceRobinExchangesHeffTimesJump) {
+  for (const bool implicit : {false, true}) {
+    json j = box_scene(0.01, false, false, false);
+    j["materials"]["m"] = {{"rho_c_J_m3K", 2e6}, {"lambda_W_mK", 0.8}};
+    j["boundaries"].erase(3);  // the top (y_max) is the free surface
+    j["thermal"]["free_surface"] = {{"T_C", -5.0}, {"h_W_m2K", 100.0}};
+    j["initial"] = {{"T_C", 5.0}};
+    j["time"]["end_s"] = 1.0;
+    if (implicit) {
+      j["time"]["integrator"] = "implicit";
+      j["time"]["dt_s"] = 0.25;
+    }
+    std::unique_ptr<Model> m;
+    const RunResult r = run_json(j, &m);
+    EXPECT_EQ(m->n_free_surface, std::size_t(20));
+    for (std::size_t i = 0; i < m->P().n_real; ++i) EXPECT_FALSE(m->P().fixed_T[i]);
+    const double h_eff = 100.0 / (1.0 + 100.0 * 0.005 / 0.8);  // 61.5 W/m^2/K
+    const double expected = h_eff * (-10.0) * 0.2 * 1.0;       // into the body, 1 s
+    EXPECT_NEAR(r.energy_final - r.energy_initial, expected, 2e-3 * std::abs(expected))
+        << (implicit ? "implicit" : "explicit");
+  }
+}
+
 TEST(Threads, OneAndTwoThreadsGiveTheSameTemperatures) {
   const std::int64_t keep = parallel_threshold;
   parallel_threshold = 0;  // parallel loops even on this small scene

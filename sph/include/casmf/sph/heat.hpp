@@ -26,11 +26,15 @@ struct HeatOptions {
 
 // Boundary heat inputs on the first particle layer of a face: q (W/m^2, into the body), or
 // Robin q = h_c (T_env - T); area_over_volume = face area carried by the particle / its volume.
+// depth > 0: the face lies that far from the particle, conducted at the particle's lambda in
+// series with 1/h_c (the detected free surface; docs/sph-scenes.md).
 struct HeatSource {
   std::int32_t i = 0;
   double area_over_volume = 0.0;
   bool robin = false;
   double q = 0.0, h_c = 0.0, T_env = 0.0;
+  double depth = 0.0;
+  double h_eff(double lambda) const { return h_c / (1.0 + h_c * depth / lambda); }
 };
 
 template <int D>
@@ -122,7 +126,7 @@ class HeatKernel {
     }
     for (const HeatSource& b : src_) {
       if (P_.fixed_T[b.i]) continue;
-      const double q = b.robin ? b.h_c * (b.T_env - T[b.i]) : b.q;
+      const double q = b.robin ? b.h_eff(P_.lambda[b.i]) * (b.T_env - T[b.i]) : b.q;
       r[b.i] += q * b.area_over_volume;
     }
   }

@@ -95,6 +95,7 @@ struct Scene {
   bool enthalpy_form = false;  // latent heat: apparent capacity (default) or enthalpy update
   bool free_surface = false;
   double free_surface_T_C = 0.0, free_surface_threshold = 0.84;
+  double free_surface_h_W_m2K = 0.0;  // > 0: Robin exchange with T_C instead of holding it
   // initial fields
   double T0_C = 0.0;
   std::vector<InitialRegion> regions;
