@@ -50,6 +50,11 @@ N_OVER_KL = 2.57e-7  # 1/Pa (Table 5)
 ACCELERATION = 2000.0  # the paper's factor on conductivities and permeabilities
 K_ROCK = 2.5e-10  # m/s, frozen rock (and the soil's initial value, which we set to 0)
 K_THAWED = 2.5e-8  # m/s, thawed active layer
+# The clock-matched reading (docs/slope-scenes.md, "The thermal clock"): conductivities x 200 and
+# a Robin exchange with the 5 degC environment through the detected surface, h = 970 W/m^2/K,
+# fitted on the thermal-only slope at dx 0.6 to the paper's 0 degC times at MNo1-3 (12.6, 69,
+# 125 h). Permeabilities keep the stated x 2000.
+CLOCK = {"factor": 200.0, "h_W_m2K": 970.0}
 
 
 def probes(dx, yc):
@@ -63,7 +68,22 @@ def probes(dx, yc):
     return out
 
 
-def scene(soil, variant, slope="steep"):
+def accel_text(factor, clock):
+    if not clock:
+        return "conductivities and permeabilities x %g (the paper's acceleration)" % ACCELERATION
+    out = "conductivities x %g, permeabilities x %g (the thermal clock" % (factor, ACCELERATION)
+    if "h_W_m2K" in clock:
+        out += "; surface: Robin exchange with 5 degC, h = %g W/m^2/K" % clock["h_W_m2K"]
+    return out + ")"
+
+
+def scene(soil, variant, slope="steep", clock=None):
+    """One scene. clock: a reading of the paper's thermal set-up (docs/slope-scenes.md, "The
+    thermal clock"): "factor" (on the conductivities; default the stated 2000), "threshold" (of
+    the free-surface detection, default 0.84), "h_W_m2K" (a Robin exchange with the 5 degC
+    environment on the detected surface instead of holding it there)."""
+    clock = clock or {}
+    factor = clock.get("factor", ACCELERATION)
     file, n = SOILS[soil]
     yc = Y_CREST[slope]
     rho = (1.0 - n) * 2650.0 + n * 1000.0  # saturated bulk density (kg/m^3)
@@ -80,9 +100,11 @@ def scene(soil, variant, slope="steep"):
         dt_h_max, nm, smax = 2.0, 2, 2000.0
     name = "slope_%s%s%s" % (soil, "" if slope == "steep" else "_" + slope,
                              "" if variant == "full" else "_" + variant)
+    if clock:
+        name += "_clock"
     if variant == "tiny":
         name = "slope_tiny"
-    heat_mat = {"file": file, "porosity": n, "conductivity_factor": ACCELERATION}
+    heat_mat = {"file": file, "porosity": n, "conductivity_factor": factor}
     mech_mat = {"model": "casm-f", "file": file, "rho_kg_m3": rho}
     # the fixed bottom first: its rows past the corners are no-slip
     walls = [{"body": "rock", "side": "y_min", "type": "no_slip"},
@@ -95,10 +117,9 @@ def scene(soil, variant, slope="steep"):
         "description": ("Thaw-induced failure of a hypothetical slope (Lian et al. 2025, section "
                         "5.5), %s active layer (Table 5) over an elastic rock layer, %s slope (%.1f "
                         "degrees), dx = %g m; "
-                        "conductivities and permeabilities x %g (the paper's acceleration). "
-                        "Written by sph/scripts/make_slope_scenes.py; docs/slope-scenes.md."
+                        "%s. Written by sph/scripts/make_slope_scenes.py; docs/slope-scenes.md."
                         % (soil, slope, math.degrees(math.atan((yc - Y_TOE) / (X_TOE - X_CREST))),
-                           dx, ACCELERATION)),
+                           dx, accel_text(factor, clock))),
         "dimension": 2,
         "dx_m": dx,
         "physics": ["thermal", "hydraulic", "mechanical"],
@@ -111,7 +132,9 @@ def scene(soil, variant, slope="steep"):
             {"name": "bottom", "body": "rock", "side": "y_min", "condition": "zero_flux"},
             {"name": "right", "body": "active", "side": "x_max", "condition": "zero_flux"},
             {"name": "right_rock", "body": "rock", "side": "x_max", "condition": "zero_flux"}],
-        "thermal": {"free_surface": {"T_C": 5.0, "threshold": 0.84}},
+        "thermal": {"free_surface": dict({"T_C": 5.0, "threshold": clock.get("threshold", 0.84)},
+                                         **({"h_W_m2K": clock["h_W_m2K"]}
+                                            if "h_W_m2K" in clock else {}))},
         "initial": {"T_C": -5.0},
         # implicit pore water (backward Euler in the undrained split) instead of the paper's
         # explicit update: the same histories on the quick clay scene (Middle |u| at 30 min
@@ -162,6 +185,11 @@ def main():
                 f.write("\n")
     for soil in ("clay", "sand"):
         name, j = scene(soil, "quick", "gentle")
+        with open(os.path.join(OUT, name + ".json"), "w") as f:
+            json.dump(j, f, indent=2)
+            f.write("\n")
+    for soil in ("clay", "sand"):  # the clock-matched reading
+        name, j = scene(soil, "full", clock=CLOCK)
         with open(os.path.join(OUT, name + ".json"), "w") as f:
             json.dump(j, f, indent=2)
             f.write("\n")

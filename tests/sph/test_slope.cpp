@@ -256,3 +256,27 @@ TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfac
     j["coupling"].erase(k);
   expect_rejected(j, "dt_h_max_s");
 }
+
+// The clock-matched scenes (docs/slope-scenes.md, "The thermal clock") build, at dx 1.2 to keep it
+// quick: the detected surface exchanges heat with 5 degC through Robin faces (none held), with
+// h = 970 W/m^2/K, and the stated scene next to it still holds its surface.
+TEST(Slope, ClockScenesExchangeThroughTheSurfaceInsteadOfHoldingIt) {
+  for (const char* name : {"scenes/slope_clay_clock.json", "scenes/slope_sand_clock.json"}) {
+    SceneOverrides o;
+    o.dx = 1.2;
+    const auto m = build_model(load_scene(data(name), o));
+    ASSERT_GT(m->n_free_surface, std::size_t(50)) << name;
+    std::size_t held = 0, robin = 0;
+    for (std::size_t i = 0; i < m->P().n_real; ++i) held += m->P().fixed_T[i];
+    for (const HeatSource& b : m->heat->sources())
+      if (b.robin && b.h_c == 970.0 && std::abs(b.T_env - 278.15) < 1e-9) ++robin;
+    EXPECT_EQ(held, std::size_t(0)) << name;
+    EXPECT_EQ(robin, m->n_free_surface) << name;
+  }
+  SceneOverrides o;
+  o.dx = 1.2;
+  const auto stated = build_model(load_scene(data("scenes/slope_clay.json"), o));
+  std::size_t held = 0;
+  for (std::size_t i = 0; i < stated->P().n_real; ++i) held += stated->P().fixed_T[i];
+  EXPECT_EQ(held, stated->n_free_surface);
+}
