@@ -50,11 +50,11 @@ N_OVER_KL = 2.57e-7  # 1/Pa (Table 5)
 ACCELERATION = 2000.0  # the paper's factor on conductivities and permeabilities
 K_ROCK = 2.5e-10  # m/s, frozen rock (and the soil's initial value, which we set to 0)
 K_THAWED = 2.5e-8  # m/s, thawed active layer
-# The clock-matched reading (docs/slope-scenes.md, "The thermal clock"): conductivities x 200 and
-# a Robin exchange with the 5 degC environment through the detected surface, h = 970 W/m^2/K,
-# fitted on the thermal-only slope at dx 0.6 to the paper's 0 degC times at MNo1-3 (12.6, 69,
-# 125 h). Permeabilities keep the stated x 2000.
-CLOCK = {"factor": 200.0, "h_W_m2K": 970.0}
+# The clock-matched reading (docs/slope-scenes.md, "The thermal clock"): conductivities x 240 and
+# a Robin exchange with the 5 degC environment through the detected surface, h = 820 W/m^2/K,
+# fitted on the thermal-only slope at dx 0.3 (the full scenes' spacing) to the paper's 0 degC
+# times at MNo1-3 (12.6, 69, 125 h). Permeabilities keep the stated x 2000.
+CLOCK = {"factor": 240.0, "h_W_m2K": 820.0}
 
 
 def probes(dx, yc):

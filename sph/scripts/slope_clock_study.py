@@ -89,6 +89,9 @@ def measure(probes_csv):
     out = {}
     T1 = [float(r["MNo1.T_C"]) for r in rows]
     out["MNo1_resp"] = crossing(t, T1, T1[0] + RISE_K)
+    for k in (1, 2, 3):  # a 2 K rise (the paper's "responds" read off its plot; see the docs)
+        Tk = [float(r["MNo%d.T_C" % k]) for r in rows]
+        out["MNo%d_rise2K" % k] = crossing(t, Tk, Tk[0] + 2.0)
     for k in (1, 2, 3):
         out["MNo%d_0C" % k] = crossing(t, [float(r["MNo%d.T_C" % k]) for r in rows], 0.0)
     for p in ("Crest", "Toe"):
@@ -99,12 +102,18 @@ def measure(probes_csv):
     return out
 
 
-# candidate readings: name -> (clock options for make_slope_scenes.scene, probe depth, remark)
+# candidate readings: name -> (clock options for make_slope_scenes.scene, probe depth, remark).
+# Runs of the thermal-only problem are exact copies of each other under (conductivities, h, t)
+# -> (c/s, h/s, s t); every candidate runs with its own factor, its step and end scaled by 2000/F.
 CANDIDATES = {
-    "stated": ({}, "vertical", "factor 2000, 5 degC held on the detected surface"),
-    "factor200": ({"factor": 200.0}, "vertical", "factor 200"),
+    "stated": ({}, "vertical", "x 2000, 5 degC held on the detected surface"),
+    "stated_normal": ({}, "normal", "x 2000, held, depths normal to the face"),
+    "robin_41786": ({"h_W_m2K": 41786.0}, "vertical", "x 2000, Robin h 41786"),
+    "robin_13929": ({"h_W_m2K": 13929.0}, "vertical", "x 2000, Robin h 13929"),
+    "robin_4643": ({"h_W_m2K": 4643.0}, "vertical", "x 2000, Robin h 4643"),
+    "clock06": ({"factor": 200.0, "h_W_m2K": 970.0}, "vertical", "x 200, Robin h 970 (dx 0.6 fit)"),
+    "clock": ({"factor": 240.0, "h_W_m2K": 820.0}, "vertical", "x 240, Robin h 820 (dx 0.3 fit)"),
 }
-
 
 def run(casmf, scene, out_dir):
     os.makedirs(out_dir, exist_ok=True)
@@ -124,8 +133,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dx", type=float, default=0.6)
     ap.add_argument("--soil", default="clay")
-    ap.add_argument("--end-h", type=float, default=160.0)
-    ap.add_argument("--dt-s", type=float, default=120.0)
+    ap.add_argument("--end-h", type=float, default=17.0, help="end at factor 2000 (h)")
+    ap.add_argument("--dt-s", type=float, default=60.0, help="step at factor 2000 (s)")
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--casmf", default="build/bin/casmf")
     ap.add_argument("--root", default="out/clock")
@@ -135,14 +144,16 @@ def main():
     for name, (clock, depth, remark) in CANDIDATES.items():
         if a.only and name not in a.only:
             continue
-        sc = thermal_only(a.soil, a.dx, clock, a.end_h, a.dt_s, depth)
+        scale = 2000.0 / clock.get("factor", 2000.0)
+        sc = thermal_only(a.soil, a.dx, clock, a.end_h * scale, a.dt_s * scale, depth)
         d = os.path.join(a.root, "%s_%s_dx%g" % (name, a.soil, a.dx))
         wall = run(a.casmf, sc, d)
         m = measure(os.path.join(d, "probes.csv"))
         rows.append(dict(name=name, remark=remark, wall_s=round(wall, 1), **m))
-        f = lambda v: "> %g" % a.end_h if v is None else "%.2f" % v
-        print("%-14s resp %s | MNo1 %s | MNo2 %s | MNo3 %s  (%.0f s)  %s" % (
-            name, f(m["MNo1_resp"]), f(m["MNo1_0C"]), f(m["MNo2_0C"]), f(m["MNo3_0C"]), wall,
+        f = lambda v: "> %g" % (a.end_h * scale) if v is None else "%.2f" % v
+        print("%-14s resp %s | 2K %s %s %s | MNo1 %s | MNo2 %s | MNo3 %s  (%.0f s)  %s" % (
+            name, f(m["MNo1_resp"]), f(m["MNo1_rise2K"]), f(m["MNo2_rise2K"]),
+            f(m["MNo3_rise2K"]), f(m["MNo1_0C"]), f(m["MNo2_0C"]), f(m["MNo3_0C"]), wall,
             remark), flush=True)
         print("    flat: " + " ".join("%s %s" % (k, f(v)) for k, v in m.items()
                                      if k.startswith(("Crest", "Toe"))), flush=True)

@@ -259,7 +259,7 @@ TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfac
 
 // The clock-matched scenes (docs/slope-scenes.md, "The thermal clock") build, at dx 1.2 to keep it
 // quick: the detected surface exchanges heat with 5 degC through Robin faces (none held), with
-// h = 970 W/m^2/K, and the stated scene next to it still holds its surface.
+// h = 820 W/m^2/K, and the stated scene next to it still holds its surface.
 TEST(Slope, ClockScenesExchangeThroughTheSurfaceInsteadOfHoldingIt) {
   for (const char* name : {"scenes/slope_clay_clock.json", "scenes/slope_sand_clock.json"}) {
     SceneOverrides o;
@@ -269,7 +269,7 @@ TEST(Slope, ClockScenesExchangeThroughTheSurfaceInsteadOfHoldingIt) {
     std::size_t held = 0, robin = 0;
     for (std::size_t i = 0; i < m->P().n_real; ++i) held += m->P().fixed_T[i];
     for (const HeatSource& b : m->heat->sources())
-      if (b.robin && b.h_c == 970.0 && std::abs(b.T_env - 278.15) < 1e-9) ++robin;
+      if (b.robin && b.h_c == 820.0 && std::abs(b.T_env - 278.15) < 1e-9) ++robin;
     EXPECT_EQ(held, std::size_t(0)) << name;
     EXPECT_EQ(robin, m->n_free_surface) << name;
   }
