@@ -12,6 +12,7 @@
 #include "case_report.hpp"
 #include "casmf/io/json_reader.hpp"
 #include "casmf/io/output.hpp"
+#include "casmf/io/plot.hpp"
 
 #ifndef CASMF_APP_SCRIPTS_DIR
 #define CASMF_APP_SCRIPTS_DIR "app/scripts"
@@ -71,18 +72,13 @@ std::vector<CaseRow> run_one(const Case& c, const std::string& dir, bool quick) 
   }
 }
 
-// Draws the figures a quick run skips and those only the report shows (app/scripts).
+// Draws the figures a quick run skips and those only the report shows (app/scripts), with the
+// project's one plot launcher (casmf/io/plot.hpp).
 void draw_missing_figures(const std::string& dir) {
-  const std::string py = "/usr/bin/python3";
   const std::string script = std::string(CASMF_APP_SCRIPTS_DIR) + "/report_figures.py";
-  if (!fs::exists(py) || !fs::exists(script)) {
-    std::fprintf(stderr, "note: %s or %s is missing; the report has the runs' figures only\n",
-                 py.c_str(), script.c_str());
-    return;
-  }
-  const std::string cmd = py + " '" + script + "' '" + dir + "' > /dev/null";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "note: report_figures.py failed; some figures are missing\n");
+  if (!casmf::run_plot(script, {dir}))
+    std::fprintf(stderr,
+                 "note: report_figures.py did not run; the report has the runs' figures only\n");
 }
 
 void print_table(const Report& rep) {

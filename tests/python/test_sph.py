@@ -68,7 +68,8 @@ def test_mechanical_long_probes():
     header, rows = raw(os.path.join(d, "probes.csv"))
     assert header[:2] == ["t_s", "probe"]
     assert np.array_equal(p["t_s"], [float(r[0]) for r in rows]) and p["time"] is p["t_s"]
-    assert np.array_equal(p["sxy"], [float(r[header.index("sxy")]) for r in rows])
+    # a file of an earlier run with bare names: read under the suffixed names
+    assert np.array_equal(p["sxy_Pa"], [float(r[header.index("sxy")]) for r in rows])
     assert p["status"].dtype.kind == "U" and p["status"][0] == "elastic"
     assert isinstance(out.summary["time_s"], dict) and out.summary["particles"] == 324
 
@@ -81,7 +82,7 @@ def test_a_run_of_the_built_executable(tmp_path):
     out = casmf.read_sph(tmp_path)
     p = out.probes["centre"]
     assert p["time"][0] == 0.0 and p["time"][-1] == pytest.approx(0.001)
-    assert np.all(np.isfinite(p["q"])) and p["q"][-1] > 0.0
+    assert np.all(np.isfinite(p["q_Pa"])) and p["q_Pa"][-1] > 0.0
     assert out.summary["steps"] > 0
 
 

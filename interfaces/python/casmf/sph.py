@@ -127,7 +127,15 @@ def _wide_probes(file, header, rows):
     return out
 
 
+# The bare names that mechanical-only scenes wrote before the one output convention
+# (docs/sph-scenes.md), read under their suffixed names.
+_BARE = {"ux": "ux_m", "uy": "uy_m", "vx": "vx_m_per_s", "vy": "vy_m_per_s", "p_star": "p_star_Pa",
+         "q": "q_Pa", "sxx": "sxx_Pa", "syy": "syy_Pa", "szz": "szz_Pa", "sxy": "sxy_Pa"}
+
+
 def _long_probes(file, header, rows):
+    if "T_C" not in header:  # a mechanical-only file: old bare names take their suffixes
+        header = [_BARE.get(h, h) for h in header]
     groups = {}
     for i, r in enumerate(rows, start=2):
         if len(r) != len(header):

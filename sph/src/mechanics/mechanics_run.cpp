@@ -114,7 +114,8 @@ MechRunResult run_mechanical(Model& m, const std::string& out_dir, bool progress
   if (s.mechanical->gravity_loading) res.loading_steps = mech.gravity_loading();
   std::ostringstream probes;
   probes.precision(12);
-  probes << "t_s,probe,ux,uy,vx,vy,p_star,q,eq_p,sxx,syy,szz,sxy,status\n";
+  probes << "t_s,probe,ux_m,uy_m,vx_m_per_s,vy_m_per_s,p_star_Pa,q_Pa,eq_p,sxx_Pa,syy_Pa,szz_Pa,"
+            "sxy_Pa,status\n";  // docs/sph-scenes.md, the output convention
   auto record = [&](double t) {
     const MechFields& F = mech.fields();
     for (std::size_t k = 0; k < probe_i.size(); ++k) {
