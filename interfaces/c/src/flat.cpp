@@ -182,21 +182,11 @@ void params_to_flat(const CasmfParams& p, const Extras& x, double* v) {
 }
 
 void state_to_flat(const MaterialState& s, double* v) {
-  for (int i = 0; i < 6; ++i) v[i] = s.sig[i];
-  v[6] = s.p0;
-  v[7] = s.s0;
-  v[8] = s.R;
-  v[9] = s.e;
-  v[10] = s.ev_p;
-  v[11] = s.eq_p;
-  v[12] = s.ev_sp;
+  state_to_array(s, v);
 }
 
 MaterialState state_from_flat(const double* v) {
-  static const char* names[kNState] = {"sig_xx", "sig_yy", "sig_zz", "sig_xy", "sig_yz",
-                                       "sig_zx", "p0",     "s0",     "R",      "e",
-                                       "ev_p",   "eq_p",   "ev_sp"};
-  auto key = [&](int i) { return "state[" + std::to_string(i) + "] " + names[i]; };
+  auto key = [&](int i) { return "state[" + std::to_string(i) + "] " + kStateArrayNames[i]; };
   for (int i = 0; i < kNState; ++i)
     if (!std::isfinite(v[i])) throw ParameterError(key(i), "expected a finite number");
   if (!(v[6] > 0.0)) throw ParameterError(key(6), "expected p0* > 0 (Pa), got " + num(v[6]));
@@ -204,16 +194,7 @@ MaterialState state_from_flat(const double* v) {
   if (!(v[8] > 0.0 && v[8] <= 1.0))
     throw ParameterError(key(8), "expected R in (0, 1], got " + num(v[8]));
   if (!(v[9] > 0.0)) throw ParameterError(key(9), "expected a void ratio e > 0, got " + num(v[9]));
-  MaterialState s;
-  for (int i = 0; i < 6; ++i) s.sig[i] = v[i];
-  s.p0 = v[6];
-  s.s0 = v[7];
-  s.R = v[8];
-  s.e = v[9];
-  s.ev_p = v[10];
-  s.eq_p = v[11];
-  s.ev_sp = v[12];
-  return s;
+  return state_from_array(v);
 }
 
 }  // namespace casmf::flat

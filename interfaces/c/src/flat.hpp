@@ -6,11 +6,12 @@
 
 #include "casmf/integrate.hpp"
 #include "casmf/parameters.hpp"
+#include "casmf/state_array.hpp"
 
 namespace casmf::flat {
 
 inline constexpr int kNProps = 34;
-inline constexpr int kNState = 13;
+inline constexpr int kNState = kStateArraySize;
 
 // What the flat array holds beyond the model parameters (entries 31..34).
 struct Extras {

@@ -1,39 +1,17 @@
-// The material state as a numpy vector of 13 entries (docs/python.md, "States"):
-// sig*_xx, yy, zz, xy, yz, zx (Pa, tension-positive, tensor shear), p0*, s0, R, e, ev_p, eq_p,
-// ev_sp. The order is that of casmf.STATE_FIELDS.
+// The material state as a numpy vector of 13 entries (docs/python.md, "States"), in the one
+// flat layout of casmf/state_array.hpp. The order is that of casmf.STATE_FIELDS.
 #pragma once
-#include "casmf/integrate.hpp"
+#include "casmf/state_array.hpp"
 
 namespace casmf::python {
 
-inline constexpr int kStateSize = 13;
-
+inline constexpr int kStateSize = kStateArraySize;
 inline void state_to(const MaterialState& s, double* v) {
-  for (int i = 0; i < 6; ++i) v[i] = s.sig[i];
-  v[6] = s.p0;
-  v[7] = s.s0;
-  v[8] = s.R;
-  v[9] = s.e;
-  v[10] = s.ev_p;
-  v[11] = s.eq_p;
-  v[12] = s.ev_sp;
+  state_to_array(s, v);
 }
-
 inline MaterialState state_from(const double* v) {
-  MaterialState s;
-  for (int i = 0; i < 6; ++i) s.sig[i] = v[i];
-  s.p0 = v[6];
-  s.s0 = v[7];
-  s.R = v[8];
-  s.e = v[9];
-  s.ev_p = v[10];
-  s.eq_p = v[11];
-  s.ev_sp = v[12];
-  return s;
+  return state_from_array(v);
 }
-
-inline const char* const kStateFields[kStateSize] = {
-    "sig_xx", "sig_yy", "sig_zz", "sig_xy", "sig_yz", "sig_zx", "p0",
-    "s0",     "R",      "e",      "ev_p",   "eq_p",   "ev_sp"};
+inline const char* const* const kStateFields = kStateArrayNames;
 
 }  // namespace casmf::python

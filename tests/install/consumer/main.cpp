@@ -7,6 +7,7 @@
 #include <casmf/model/yield.hpp>
 #include <casmf/relations/permeability.hpp>
 #include <casmf/relations/thermal.hpp>
+#include <casmf/state_array.hpp>
 #include <casmf/umat_adapter.hpp>
 #include <cstdio>
 
