@@ -25,6 +25,7 @@ if(NOT CASMF_GIT_COMMIT)
   set(CASMF_GIT_COMMIT "unknown")
 endif()
 
+include(GNUInstallDirs)  # before the rooms: their install rules and RPATHs use its dirs
 add_subdirectory(libcasmf)
 
 if(CASMF_BUILD_APPS)
@@ -61,7 +62,6 @@ if(CASMF_BUILD_TESTS)
 endif()
 
 # Installation: the core library (Eigen only) and its CMake package.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS casmf EXPORT casmfTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
