@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "casmf/sph/verification/thaw_closed_forms.hpp"
+#include "casmf/sph/verification/tridiagonal.hpp"
 
 using namespace casmf::sph::verification;
 
@@ -26,19 +27,6 @@ ThawConsolidation column_at(double R, double sigma0 = 0.0) {
   s.gamma_buoyant = 9.7e3;
   s.sigma0 = sigma0;
   return s;
-}
-
-// Thomas algorithm: a sub-, b main, c super-diagonal; d is overwritten with the solution.
-void tridiagonal(std::vector<double> a, std::vector<double> b, std::vector<double> c,
-                 std::vector<double>& d) {
-  const std::size_t n = b.size();
-  for (std::size_t i = 1; i < n; ++i) {
-    const double m = a[i] / b[i - 1];
-    b[i] -= m * c[i - 1];
-    d[i] -= m * d[i - 1];
-  }
-  d[n - 1] /= b[n - 1];
-  for (std::size_t i = n - 1; i-- > 0;) d[i] = (d[i] - c[i] * d[i + 1]) / b[i];
 }
 
 // The moving-boundary problem of docs/thaw-mechanism.md section 3.1 on the fixed interval
@@ -71,7 +59,7 @@ std::vector<double> front_fixing(double R, int N, bool residual_part) {
         d[r] += (dif + adv) * ghost_const;
       }
     }
-    tridiagonal(a, b, c, d);
+    casmf::sph::solve_tridiagonal(a, b, c, d);
     double change = 0.0;
     for (int j = 1; j <= N; ++j) change = std::max(change, std::abs(d[j - 1] - v[j]));
     for (int j = 1; j <= N; ++j) v[j] = d[j - 1];

@@ -5,6 +5,7 @@
 
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/simulation.hpp"
+#include "casmf/sph/verification/tridiagonal.hpp"
 
 namespace casmf::sph {
 
@@ -99,13 +100,8 @@ ColumnFV freezing_column_fv(const Scene& s, const std::vector<double>& times) {
         // gravity: div(k grad(gw y)) with the face conductivities
         d[i] = cc * p[i] + gw * src + gw * dy * (ke - kw) + kb * (pb + gw * (y0 - y[i]));
       }
-      for (int i = 1; i < N; ++i) {
-        const double w = a[i] / bd[i - 1];
-        bd[i] -= w * c[i - 1];
-        d[i] -= w * d[i - 1];
-      }
-      p[N - 1] = d[N - 1] / bd[N - 1];
-      for (int i = N - 2; i >= 0; --i) p[i] = (d[i] - c[i] * p[i + 1]) / bd[i];
+      solve_tridiagonal(a, bd, c, d);
+      p = d;
       t += dt;
     }
     ColumnProfiles cp;

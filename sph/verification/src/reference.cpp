@@ -1,4 +1,5 @@
 #include "casmf/sph/verification/reference.hpp"
+#include "casmf/sph/verification/tridiagonal.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -25,20 +26,7 @@ double conduction_series(const std::vector<Piece>& init, double L, double alpha,
   return T;
 }
 
-namespace {
-// Thomas algorithm: a sub-, b main, c super-diagonal.
-void tridiagonal(std::vector<double> a, std::vector<double> b, std::vector<double> c,
-                 std::vector<double>& d) {
-  const std::size_t n = b.size();
-  for (std::size_t i = 1; i < n; ++i) {
-    const double m = a[i] / b[i - 1];
-    b[i] -= m * c[i - 1];
-    d[i] -= m * d[i - 1];
-  }
-  d[n - 1] /= b[n - 1];
-  for (std::size_t i = n - 1; i-- > 0;) d[i] = (d[i] - c[i] * d[i + 1]) / b[i];
-}
-}  // namespace
+namespace {}  // namespace
 
 std::vector<double> fv_conduction(const std::vector<Piece>& init, double L, double rho_c,
                                   const ConductivityLaw& law, int cells, double t, double dt) {
@@ -78,7 +66,7 @@ std::vector<double> fv_conduction(const std::vector<Piece>& init, double L, doub
           b[i] += f;
         }
       }
-      tridiagonal(a, b, c, d);
+      solve_tridiagonal(a, b, c, d);
       double change = 0.0;
       for (int i = 0; i < cells; ++i) change = std::max(change, std::abs(d[i] - Tk[i]));
       Tk = d;
