@@ -6,7 +6,8 @@ add_executable(test_thaw
   ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_neumann.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_scene_figures.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_casmf_simple_shear.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_slope_scene_fs.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_slope_scene_fs.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_profile_compare.cpp)
 target_link_libraries(test_thaw PRIVATE GTest::gtest_main casmf_sph_verification)
 target_compile_definitions(test_thaw PRIVATE CASMF_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 set_target_properties(test_thaw PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
