@@ -25,7 +25,7 @@ def boundaries():
 def hydraulic(R, elevation):
     return {"integrator": "implicit", "elevation_head": elevation,
             "negative_pressure_stabilisation": False, "Kl_Pa": 0.4 / NKL,
-            "thaw_front_impermeable": True,
+            "thaw_front_impermeable": True, "dT_tol_K": 0.025,
             "materials": {"soil": {"k_m_s": k_for(R), "k_frozen_m_s": 0.0}},
             "boundaries": [{"boundary": "top", "type": "drained", "pl_Pa": 0.0},
                            {"boundary": "bottom", "type": "impermeable"}],
@@ -67,7 +67,8 @@ def strip(name, R, FS, tan_beta, H=3.0, L=30.0, dx=0.3, end=36.5, outs=(4.06, 16
     s["bodies"][0]["rectangle_m"] = [0.0, 0.0, L, H]
     s["bodies"][0]["name"] = "strip"
     s["periodic"] = {"axis": "x", "length_m": L}
-    s["hydraulic"] = hydraulic(R, True)
+    s["hydraulic"] = hydraulic(R, "gravity")
+    s["hydraulic"]["initial"] = {"water_table_m": H}
     s["mechanical"]["materials"]["soil"] = law(2000.0, M=0.87)
     s["mechanical"]["initial"] = {"strip": {"p_star_Pa": 0.0}}
     s["mechanical"]["gravity_m_s2"] = [9.81 * math.sin(b), -9.81 * math.cos(b)]
