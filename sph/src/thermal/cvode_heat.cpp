@@ -1,4 +1,4 @@
-// Rigid thermal scenes with SUNDIALS CVODE: BDF with matrix-free GMRES (difference-quotient
+// The CVODE heat stage of thermal-only scenes: BDF with matrix-free GMRES (difference-quotient
 // Jacobian-vector products) and a Jacobi preconditioner built from the pair conductances.
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "time/integrators.hpp"
+#include "time/stage.hpp"
 
 namespace casmf::sph {
 
@@ -77,52 +77,61 @@ void check(int flag, const char* what) {
                              std::to_string(flag));
 }
 
+// CVODE owns its steps between events: the stage advances to the macro step's end, which the
+// planner (no limit applies) makes the next event.
+class CvodeHeat final : public Stage {
+ public:
+  CvodeHeat() = default;
+  CvodeHeat(const CvodeHeat&) = delete;
+  CvodeHeat& operator=(const CvodeHeat&) = delete;
+  ~CvodeHeat() override {
+    if (mem_) CVodeFree(&mem_);
+    if (LS_) SUNLinSolFree(LS_);
+    if (y_) N_VDestroy(y_);
+    if (sun_) SUNContext_Free(&sun_);
+  }
+  void start(LoopContext& lc) override {
+    Model& m = lc.m;
+    const auto& P = m.P();
+    const std::size_t n = P.n_real;
+    c_.m = &m;
+    check(SUNContext_Create(nullptr, &sun_), "SUNContext_Create");
+    y_ = N_VNew_Serial(sunindextype(n), sun_);
+    double* yd = N_VGetArrayPointer(y_);
+    for (std::size_t i = 0; i < n; ++i) yd[i] = P.T[i];
+    mem_ = CVodeCreate(CV_BDF, sun_);
+    LS_ = SUNLinSol_SPGMR(y_, SUN_PREC_LEFT, 30, sun_);
+    check(CVodeInit(mem_, rhs, 0.0, y_), "CVodeInit");
+    check(CVodeSetUserData(mem_, &c_), "CVodeSetUserData");
+    check(CVodeSStolerances(mem_, m.scene.rtol, m.scene.atol_K), "CVodeSStolerances");
+    check(CVodeSetLinearSolver(mem_, LS_, nullptr), "CVodeSetLinearSolver");
+    check(CVodeSetPreconditioner(mem_, psetup, psolve), "CVodeSetPreconditioner");
+    check(CVodeSetMaxNumSteps(mem_, 10000000), "CVodeSetMaxNumSteps");
+    check(CVodeSetStopTime(mem_, lc.times.back()), "CVodeSetStopTime");
+  }
+  void advance(LoopContext& lc) override {
+    sunrealtype tret = 0.0;
+    check(CVode(mem_, lc.t_next, y_, &tret, CV_NORMAL), "CVode");
+    load(c_, y_);
+    long ns = 0;
+    CVodeGetNumSteps(mem_, &ns);
+    lc.solver_steps = ns;
+  }
+  // includes the difference-quotient Jacobian-vector products
+  void finish(LoopContext& lc) override { lc.res.rhs_evals = c_.nf; }
+
+ private:
+  Ctx c_;
+  SUNContext sun_ = nullptr;
+  N_Vector y_ = nullptr;
+  void* mem_ = nullptr;
+  SUNLinearSolver LS_ = nullptr;
+};
+
 }  // namespace
 
-void run_cvode(Model& m, const std::vector<double>& times, const EventFn& on_event,
-               const ProgressFn& progress, RunResult& res) {
-  auto& P = m.P();
-  const std::size_t n = P.n_real;
-  Ctx c;
-  c.m = &m;
-  SUNContext sun = nullptr;
-  check(SUNContext_Create(nullptr, &sun), "SUNContext_Create");
-  N_Vector y = N_VNew_Serial(sunindextype(n), sun);
-  double* yd = N_VGetArrayPointer(y);
-  for (std::size_t i = 0; i < n; ++i) yd[i] = P.T[i];
-  void* mem = CVodeCreate(CV_BDF, sun);
-  SUNLinearSolver LS = SUNLinSol_SPGMR(y, SUN_PREC_LEFT, 30, sun);
-  try {
-    check(CVodeInit(mem, rhs, 0.0, y), "CVodeInit");
-    check(CVodeSetUserData(mem, &c), "CVodeSetUserData");
-    check(CVodeSStolerances(mem, m.scene.rtol, m.scene.atol_K), "CVodeSStolerances");
-    check(CVodeSetLinearSolver(mem, LS, nullptr), "CVodeSetLinearSolver");
-    check(CVodeSetPreconditioner(mem, psetup, psolve), "CVodeSetPreconditioner");
-    check(CVodeSetMaxNumSteps(mem, 10000000), "CVodeSetMaxNumSteps");
-    check(CVodeSetStopTime(mem, times.back()), "CVodeSetStopTime");
-    for (std::size_t k = 0; k < times.size(); ++k) {
-      sunrealtype tret = 0.0;
-      check(CVode(mem, times[k], y, &tret, CV_NORMAL), "CVode");
-      load(c, y);
-      long ns = 0;
-      CVodeGetNumSteps(mem, &ns);
-      res.steps = ns;
-      on_event(k, times[k]);
-      progress(tret, ns);
-      res.sim_time = tret;
-    }
-    res.rhs_evals = c.nf;  // includes the difference-quotient Jacobian-vector products
-  } catch (...) {
-    CVodeFree(&mem);
-    SUNLinSolFree(LS);
-    N_VDestroy(y);
-    SUNContext_Free(&sun);
-    throw;
-  }
-  CVodeFree(&mem);
-  SUNLinSolFree(LS);
-  N_VDestroy(y);
-  SUNContext_Free(&sun);
+StagePtr cvode_heat_stage() {
+  return std::make_unique<CvodeHeat>();
 }
 
 }  // namespace casmf::sph

@@ -95,22 +95,6 @@ void write_summary(const Model& m, RunResult& res, const RunOptions& o, const Pr
 
 }  // namespace
 
-void run_time_loop(Model& m, const std::vector<double>& times, const EventFn& on_event,
-                   const ProgressFn& progress, RunResult& res, const RunOptions& o) {
-  const Scene& s = m.scene;
-  if (m.mech) {
-    run_coupled(m, times, on_event, progress, res, o);
-  } else if (s.hydraulic) {
-    run_rigid_thm(m, times, on_event, progress, res);
-  } else if (s.integrator == HeatIntegrator::cvode) {
-    run_cvode(m, times, on_event, progress, res);
-  } else if (s.integrator == HeatIntegrator::implicit) {
-    run_implicit_heat(m, times, on_event, progress, res);
-  } else {
-    run_explicit(m, times, on_event, progress, res);
-  }
-}
-
 RunResult run(Model& m, const RunOptions& o) {
   const Scene& s = m.scene;
   RunResult res;

@@ -1,12 +1,8 @@
-// Rigid thermal-hydraulic scenes: the hydraulic kernel's boundary maps, and the coupled time
-// loop (explicit Euler heat in the apparent-capacity form, then one pore-water update).
+// The hydraulic kernel of a scene: its boundary maps (impermeable and drained faces, ponding).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
-#include "casmf/sph/step_plan.hpp"
-#include "time/integrators.hpp"
-#include "time/steps.hpp"
+#include "casmf/sph/simulation.hpp"
 
 namespace casmf::sph {
 
@@ -74,37 +70,6 @@ void build_hydraulic(Model& m) {
   m.hydro = std::make_unique<HydraulicKernel>(P, m.nbr, m.geom, m.kernel, s.materials,
                                               *m.scene.hydraulic, mode, drained, ponding);
   m.hydro->update_state(P.T, m.heat->Sr);
-}
-
-void run_rigid_thm(Model& m, const std::vector<double>& times, const EventFn& on_event,
-                   const ProgressFn& progress, RunResult& res) {
-  HeatKernel<2>& H = *m.heat;
-  HydraulicKernel& W = *m.hydro;
-  const HydraulicSpec& hs = *m.scene.hydraulic;
-  std::vector<double> r;
-  PhaseBefore before;
-  double t = 0.0;
-  std::size_t k = 0;
-  H.properties();
-  W.update_state(m.P().T, H.Sr);
-  W.mass0 = W.water_mass(H.Sr);
-  while (k < times.size()) {
-    H.rate(r);
-    ++res.rhs_evals;
-    double dt = plan_step(m, r, 1.0).dt;
-    const bool land = land_on_event(t, times[k], dt);
-    before.take(m);
-    explicit_heat_euler(m, r, dt);
-    heat_to_water(m, before, dt);
-    const auto w0 = std::chrono::steady_clock::now();
-    water_step(m, dt);
-    W.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    ++res.steps;
-    if (hs.shepard_every > 0 && res.steps % hs.shepard_every == 0) W.shepard();
-    t = land ? times[k] : t + dt;
-    fire_events(t, res.steps, times, k, on_event, progress);
-  }
-  res.sim_time = t;
 }
 
 }  // namespace casmf::sph
