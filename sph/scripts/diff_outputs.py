@@ -15,9 +15,9 @@ import os
 import re
 import sys
 
-SKIP = re.compile(r"(wall|time_s$|^t_|_s_wall|seconds|threads|date|host|git|version|commit|"
-                  r"argv|command|path|file|started|finished|elapsed|per_s|rate_per|speed|eta|"
-                  r"^time$|timers|provenance|inputs|sha)", re.I)
+SKIP = re.compile(r"(wall|^time_s$|^t_(heat|water|mech|geom|ckpt)$|seconds|threads|date|host|git|"
+                  r"version|commit|argv|command|path|^file$|files|started|finished|elapsed|per_s|"
+                  r"provenance|inputs|sha|timers)", re.I)
 
 
 def num(x):

@@ -1,5 +1,6 @@
 // Mechanical fields, kernels and the leap-frog step (mechanics.hpp).
 #include "casmf/sph/mechanics.hpp"
+#include "mechanics/materials/solid_material.hpp"
 #include "mechanics/solid_setup.hpp"
 
 #include <omp.h>
@@ -15,10 +16,6 @@
 namespace casmf::sph {
 
 namespace {
-
-double pwave_modulus(double E, double nu) {
-  return E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
-}
 
 bool inside_polygon(const std::vector<std::array<double, 2>>& v, double x, double y) {
   bool in = false;
@@ -41,26 +38,12 @@ int body_of(const Scene& s, double x, double y) {
   return 0;
 }
 
-std::string dump_state(std::size_t i, const Particles<2>& P, const MaterialState& st,
-                       const StepInput& in) {
-  std::ostringstream o;
-  o.precision(17);
-  o << "particle " << i << " at (" << P.x[0][i] << ", " << P.x[1][i] << ") m: sig* = [";
-  for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << st.sig[k];
-  o << "] Pa, p0* = " << st.p0 << " Pa, s0 = " << st.s0 << " Pa, R = " << st.R << ", e = " << st.e
-    << ", ev_p = " << st.ev_p << ", eq_p = " << st.eq_p << ", ev_sp = " << st.ev_sp << "; deps = [";
-  for (int k = 0; k < 6; ++k) o << (k ? ", " : "") << in.deps[k];
-  if (in.prescribed_suction)
-    o << "], si = " << in.si_n << " -> " << in.si_np1 << " Pa";
-  else
-    o << "], T = " << in.T_n - kZeroCelsius << " -> " << in.T_np1 - kZeroCelsius
-      << " degC (suction from T)";
-  return o.str();
-}
-
 }  // namespace
 
+Mechanics::~Mechanics() = default;
+
 Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
+  for (const MechMaterialSpec& mm : spec_.materials) laws_.push_back(make_solid_material(mm));
   Particles<2>& P = m.P();
   const Scene& s = m.scene;
   const double dx = s.dx;
@@ -74,17 +57,7 @@ Mechanics::Mechanics(Model& m) : m_(m), spec_(*m.scene.mechanical) {
   const CubicSpline<2>& K = m_.kernel;
   W_dx_ = K.W(dx);
   for (std::size_t i = 0; i < N; ++i) {
-    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
-    double M = 0.0;
-    if (mm.type == MechMaterialSpec::Type::elastic) {
-      M = pwave_modulus(mm.E, mm.nu);
-    } else {
-      StepInput in;
-      in.prescribed_suction = true;
-      in.si_n = in.si_np1 = F_.si[i];
-      const StepResult r = mm.model->integrate(F_.state[i], in);
-      M = std::max(r.tangent(0, 0), r.tangent(1, 1));
-    }
+    const double M = laws_[P.material[i]]->initial_modulus(F_.state[i], F_.si[i]);
     c_max_ = std::max(c_max_, std::sqrt(M / F_.rho[i]));
     rho_min_ = std::min(rho_min_, F_.rho[i]);
   }
@@ -141,18 +114,44 @@ double Mechanics::kinetic_energy() const {
 }
 
 // Velocity gradient (corrected gradient, eq. 52), strain increment and spin, Jaumann rotation of
-// sigma* by the spin over the step, and the constitutive update.
+// sigma* by the spin over the step, and the constitutive update; volumes and densities follow.
 void Mechanics::velocity_gradient_and_stress(double dt) {
   Particles<2>& P = m_.P();
+  const std::size_t N = P.size();
+  const bool refresh_c = step_ % 20 == 0;
+  std::vector<Vec6> deps(N, Vec6::Zero());
+  std::vector<double> spin(N, 0.0);
+  const double t0 = omp_get_wtime();
+  strain_increments(dt, deps, spin);
+  const double t1 = omp_get_wtime();
+  T_.gradient += t1 - t0;
+  const double c2_max = update_stress(deps, spin, refresh_c);
+  T_.constitutive += omp_get_wtime() - t1;
+  if (refresh_c && c2_max > 0.0) {
+    // elastic materials keep their modulus in c_max_; casm-f refreshes it (never below elastic)
+    double ce = 0.0;
+    for (std::size_t k = 0; k < laws_.size(); ++k)
+      if (const double M = laws_[k]->constant_modulus(); M > 0.0)
+        ce = std::max(ce, std::sqrt(M / spec_.materials[k].rho));
+    c_max_ = std::max(ce, std::sqrt(c2_max));
+  }
+  // volumes and densities follow the strain
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!integrated(F_.mode[i])) continue;
+    P.V[i] *= 1.0 + deps[i][0] + deps[i][1];
+    F_.rho[i] = F_.m[i] / P.V[i];
+  }
+  copy_partner_stress();
+}
+
+// The strain increment (Voigt, engineering shear halved: e[3] = sym grad v dt) and the spin
+// omega_xy dt of every integrated particle from the corrected velocity gradient.
+void Mechanics::strain_increments(double dt, std::vector<Vec6>& deps, std::vector<double>& spin) {
+  const Particles<2>& P = m_.P();
   const CubicSpline<2>& K = m_.kernel;
   const std::size_t N = P.size();
   const double r2 = K.support() * K.support();
   const double max_cond = m_.scene.max_condition;
-  const bool refresh_c = step_ % 20 == 0;
-  const bool thermal = !F_.T_n.empty();
-  std::vector<Vec6> deps(N, Vec6::Zero());
-  std::vector<double> spin(N, 0.0);
-  const double t0 = omp_get_wtime();
 #pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
   for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
     const std::size_t i = std::size_t(ii);
@@ -194,8 +193,15 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
     F_.ev_acc[i] += e[0] + e[1];
     if (undrained_ && i < undrained_->size()) F_.pl[i] -= (*undrained_)[i] * (e[0] + e[1]);
   }
-  const double t1 = omp_get_wtime();
-  T_.gradient += t1 - t0;
+}
+
+// The Jaumann rotation and one constitutive step per integrated particle; returns the largest
+// squared wave speed of the laws that refresh theirs (with refresh_c).
+double Mechanics::update_stress(const std::vector<Vec6>& deps, const std::vector<double>& spin,
+                                bool refresh_c) {
+  const Particles<2>& P = m_.P();
+  const std::size_t N = P.size();
+  const bool thermal = !F_.T_n.empty();
   std::int64_t failed = -1;
   std::string message;
   double c2_max = 0.0;
@@ -217,38 +223,16 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
       st.sig[5] = c * szx + sn * syz;
       st.sig[4] = -sn * szx + c * syz;
     }
-    const MechMaterialSpec& mm = spec_.materials[P.material[i]];
-    if (mm.type == MechMaterialSpec::Type::elastic) {
-      const double G = mm.E / (2.0 * (1.0 + mm.nu));
-      const double lam = mm.E * mm.nu / ((1.0 + mm.nu) * (1.0 - 2.0 * mm.nu));
-      const double tv = deps[i][0] + deps[i][1] + deps[i][2];
-      // thermal strain alpha_T dT / 3 per normal component: K alpha_T dT off each normal stress
-      const double th =
-          thermal ? (lam + 2.0 * G / 3.0) * mm.alpha_T * (F_.T_np1[i] - F_.T_n[i]) : 0.0;
-      for (int k = 0; k < 3; ++k) st.sig[k] += lam * tv + 2.0 * G * deps[i][k] - th;
-      for (int k = 3; k < 6; ++k) st.sig[k] += 2.0 * G * deps[i][k];
-      F_.status[i] = std::uint8_t(Status::elastic);
-      continue;
-    }
-    StepInput in;
+    SolidStepIn in;
     in.deps = deps[i];
-    if (thermal) {  // the library owns the suction and the thermal strain
-      in.T_n = F_.T_n[i];
-      in.T_np1 = F_.T_np1[i];
-    } else {
-      in.prescribed_suction = true;
-      in.si_n = in.si_np1 = F_.si[i];
-    }
-    IntegrateOptions opt;
-    opt.tangent = refresh_c;
-    opt.elastic_only = elastic_stage_ || !mm.plastic;
-    const StepResult r = mm.model->integrate(st, in, opt);
+    in.thermal = thermal;
+    if (thermal) in.T_n = F_.T_n[i], in.T_np1 = F_.T_np1[i];
+    in.si = F_.si[i];
+    in.tangent = refresh_c;
+    in.elastic_only = elastic_stage_;
+    const SolidStepOut r = laws_[P.material[i]]->integrate(st, in);
     F_.status[i] = std::uint8_t(r.status);
-    if (r.status == Status::failed && st.p0 < kApexP0_Pa && in.T_np1 > kZeroCelsius) {
-      // a thawed particle dilated until its yield surface has shrunk onto the origin (free-surface
-      // particles of a thaw flow): sigma* = 0 is then the only admissible stress, which is the
-      // return the library could not reach numerically; counted and reported
-      for (int k = 0; k < 6; ++k) st.sig[k] = 0.0;
+    if (r.apex_reset) {
 #pragma omp atomic
       ++apex_resets_;
       continue;
@@ -257,35 +241,20 @@ void Mechanics::velocity_gradient_and_stress(double dt) {
 #pragma omp critical
       if (failed < 0 || ii < failed) {
         failed = ii;
-        message = dump_state(i, P, st, in);
+        std::ostringstream o;
+        o.precision(17);
+        o << "particle " << i << " at (" << P.x[0][i] << ", " << P.x[1][i] << ") m: " << r.message;
+        message = o.str();
       }
       continue;
     }
-    st = r.state;
-    F_.Sr[i] = r.Sr;
-    F_.si[i] = r.si;
-    if (refresh_c)
-      c2_max = std::max(c2_max, std::max(r.tangent(0, 0), r.tangent(1, 1)) / F_.rho[i]);
+    if (r.fields) F_.Sr[i] = r.Sr, F_.si[i] = r.si;
+    if (!std::isnan(r.modulus)) c2_max = std::max(c2_max, r.modulus / F_.rho[i]);
   }
-  T_.constitutive += omp_get_wtime() - t1;
   if (failed >= 0)
     throw std::runtime_error("casm-f integration failed (after libcasmf's sub-stepping) at step " +
                              std::to_string(step_) + ": " + message);
-  if (refresh_c && c2_max > 0.0) {
-    // elastic materials keep their modulus in c_max_; casm-f refreshes it (never below elastic)
-    double ce = 0.0;
-    for (const MechMaterialSpec& mm : spec_.materials)
-      if (mm.type == MechMaterialSpec::Type::elastic)
-        ce = std::max(ce, std::sqrt(pwave_modulus(mm.E, mm.nu) / mm.rho));
-    c_max_ = std::max(ce, std::sqrt(c2_max));
-  }
-  // volumes and densities follow the strain
-  for (std::size_t i = 0; i < N; ++i) {
-    if (!integrated(F_.mode[i])) continue;
-    P.V[i] *= 1.0 + deps[i][0] + deps[i][1];
-    F_.rho[i] = F_.m[i] / P.V[i];
-  }
-  copy_partner_stress();
+  return c2_max;
 }
 
 // Walls carry the stress, pore pressure and saturation (and density) of their partners; load

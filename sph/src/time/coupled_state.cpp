@@ -1,10 +1,10 @@
 // Coupled thermo-hydro-mechanical scenes: the solid particle set, the loop state and its
-// checkpoints, and the loop's monitors (coupling.hpp; the loop itself is coupled_loop.cpp). The
-// heat and pore-water kernels run on the model's particles (real particles plus their mirrors); the
-// mechanics runs on its own set (the same real particles, in the same order, plus walls and load
-// particles). After every macro step the real positions and volumes are copied across and the
-// mirrors reflected again; the neighbour list and pair geometry of the heat and water kernels are
-// rebuilt once particles have moved a fraction of dx.
+// checkpoints, and the loop's monitors (coupling.hpp; the loop is time_loop.cpp, its coupled
+// stages coupled_stages.cpp). The heat and pore-water kernels run on the model's particles (real
+// particles plus their mirrors); the mechanics runs on its own set (the same real particles, in
+// the same order, plus walls and load particles). After every macro step the real positions and
+// volumes are copied across and the mirrors reflected again; the neighbour list and pair geometry
+// of the heat and water kernels are rebuilt once particles have moved a fraction of dx.
 #include <omp.h>
 
 #include <algorithm>

@@ -29,6 +29,7 @@ namespace casmf::sph {
 struct Model;
 class CheckpointWriter;
 class CheckpointReader;
+class SolidMaterial;
 
 // ---- scene keys (the "mechanical" object) ----
 
@@ -143,6 +144,9 @@ class Mechanics {
  public:
   // Adds the wall and driven particles to m's particles and allocates the fields.
   explicit Mechanics(Model& m);
+  ~Mechanics();
+  Mechanics(const Mechanics&) = delete;
+  Mechanics& operator=(const Mechanics&) = delete;
   double stable_dt() const;  // C_CFL h / c with c^2 = c_max^2 + K_w / rho_min
   // Explicit compressible pore water stiffens the fast (undrained) waves: the P-wave modulus
   // gains K_w = Kl / n (Biot, incompressible grains), set by the coupled loop.
@@ -200,9 +204,13 @@ class Mechanics {
 
  private:
   void velocity_gradient_and_stress(double dt);
+  void strain_increments(double dt, std::vector<Vec6>& deps, std::vector<double>& spin);
+  double update_stress(const std::vector<Vec6>& deps, const std::vector<double>& spin,
+                       bool refresh_c);
   void momentum();
   Model& m_;
   const MechanicalSpec& spec_;
+  std::vector<std::unique_ptr<SolidMaterial>> laws_;  // by the scene's material index
   MechFields F_;
   MechTimers T_;
   NeighbourList nbr_;

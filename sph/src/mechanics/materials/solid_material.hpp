@@ -1,0 +1,51 @@
+// The solid's constitutive laws behind one small interface (internal to casmf_sph;
+// docs/sph-model.md section 8): one class per law in its own file, created from the parsed
+// material by make_solid_material (registry.cpp). A new law is one new file and one line there.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "casmf/integrate.hpp"
+#include "casmf/sph/mechanics.hpp"
+
+namespace casmf::sph {
+
+// One particle's step: the strain increment and either the temperatures of the step (thermal
+// scenes: the law owns the suction and the thermal strain) or the prescribed suction.
+struct SolidStepIn {
+  Vec6 deps = Vec6::Zero();
+  bool thermal = false;
+  double T_n = 0.0, T_np1 = 0.0;  // K
+  double si = 0.0;                // Pa, when not thermal
+  bool tangent = false;           // the wave modulus is wanted (CFL refresh)
+  bool elastic_only = false;      // the gravity stage's elastic steps
+};
+
+struct SolidStepOut {
+  Status status = Status::elastic;
+  bool fields = false;  // Sr and si below are the law's (elastic: unchanged)
+  double Sr = 1.0, si = 0.0;
+  double modulus = NAN;     // with `tangent`: the P-wave modulus of the tangent (Pa)
+  bool apex_reset = false;  // failed on a thawed apex and set to sigma* = 0 (counted)
+  std::string message;      // failed: the state and the step, for the error message
+};
+
+class SolidMaterial {
+ public:
+  virtual ~SolidMaterial() = default;
+  // The P-wave modulus at the initial state (Pa), for the first CFL step.
+  virtual double initial_modulus(const MaterialState& st, double si) const = 0;
+  // A P-wave modulus that holds through the run (Pa), or 0 when the law refreshes its own.
+  virtual double constant_modulus() const { return 0.0; }
+  // One step: st is updated in place unless the status is failed.
+  virtual SolidStepOut integrate(MaterialState& st, const SolidStepIn& in) const = 0;
+};
+
+double pwave_modulus(double E, double nu);
+
+// The laws (one file each) and the registry that picks one by the material's type.
+std::unique_ptr<SolidMaterial> make_elastic_material(const MechMaterialSpec& spec);
+std::unique_ptr<SolidMaterial> make_casmf_material(const MechMaterialSpec& spec);
+std::unique_ptr<SolidMaterial> make_solid_material(const MechMaterialSpec& spec);
+
+}  // namespace casmf::sph
