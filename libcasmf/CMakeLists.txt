@@ -4,6 +4,8 @@ add_library(casmf
   src/permeability.cpp
   src/parameters.cpp
   src/return_mapping.cpp
+  src/step_paths.cpp
+  src/newton.cpp
   src/explicit_reference.cpp)
 add_library(casmf::casmf ALIAS casmf)
 target_include_directories(casmf PUBLIC

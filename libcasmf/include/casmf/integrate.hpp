@@ -75,7 +75,8 @@ class CasmfModel {
                        const IntegrateOptions& opt = {}) const;
   // A block of material points: out[i] = integrate(n[i], in[i], opt) for i < count, the same
   // numbers as the one-point call (which stays the reference). Points are independent; the
-  // caller may split blocks across threads.
+  // caller may split blocks across threads. Consecutive points at the same end-of-step
+  // temperature (or prescribed suction) share its suction terms, computed once.
   void integrate_many(const MaterialState* n, const StepInput* in, StepResult* out,
                       std::size_t count, const IntegrateOptions& opt = {}) const;
 
@@ -89,9 +90,16 @@ class CasmfModel {
   // reference surface or in tension beyond ps.
   MaterialState initial_state(const Vec6& sig, double p0, double s0, double e, double si) const;
 
+  // Functions of the end-of-step suction alone (private to the library, src/step.hpp).
+  struct SuctionTerms;
+
  private:
-  StepResult integrate_once(const MaterialState& n, const StepInput& in,
-                            const IntegrateOptions& opt) const;
+  // integrate with the suction terms of in given, into out (default-constructed on entry)
+  void integrate_into(const MaterialState& n, const StepInput& in, const SuctionTerms& st,
+                      const IntegrateOptions& opt, StepResult& out) const;
+  // one step without sub-stepping
+  void integrate_once(const MaterialState& n, const StepInput& in, const SuctionTerms& st,
+                      const IntegrateOptions& opt, StepResult& out) const;
   CasmfParams p_;
   double ln_rc_ = 0.0;  // ln rc, once
 };
