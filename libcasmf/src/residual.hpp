@@ -42,8 +42,8 @@ struct Ctx {
 // A value's gradient with respect to (X0..X3, z0..z3).
 using Grad = double[8];
 
-// The residual at X with dr/dX (N >= 4) and dr/dz (N == 8); N == 0 gives the values alone.
-// p0*_{n+1} and, when the SI mechanism is inactive, s0_{n+1} are not part of the residual.
+// The residual at X with dr/dX (N >= 4) and dr/dz (N == 8) from linearise<N> below; p0*_{n+1}
+// and, when the SI mechanism is inactive, s0_{n+1} are not part of the residual.
 struct Linearised {
   double r[4];
   Grad gr[4];            // gradients of the residuals
@@ -73,84 +73,89 @@ inline Partials2 partials(const Dual<2>& d) {
   return {d.v, d.d[0], d.d[1]};
 }
 
+// The intermediates of one linearisation that the residuals share, with their gradients.
+struct Scratch {
+  double Pt;                           // P = p* + ps
+  Partials2 mv{0, 0, 0}, mq{0, 0, 0};  // flow directions m_v, m_q and their partials in (q, P)
+  Grad gPt, gdmp, gdsp, gpe, gdeq;     // P, de_v^mp, de_v^sp, p_el, de_q^mp
+  Grad gpc, gR;                        // pc(p0*_{n+1}) and R_{n+1}
+};
+
+// The unknowns, the flow directions (model/flow.hpp) and the plastic volumetric strains.
 template <int N>
-void linearise(const Ctx& c, const double* X, Linearised& e) {
-  static_assert(N == 0 || N == 4 || N == 8, "values, d/dX, or d/dX and d/dz");
+inline void plastic_volumetric(const Ctx& c, const double* X, Linearised& e, Scratch& w) {
   using D2 = Dual<2>;
-  constexpr bool dz = N == 8;
   constexpr int Z = 4;  // offset of the z directions
   const CasmfParams& P = *c.P;
-  const double b = c.z[1], cc = c.z[2], si = c.z[3];
-  const double Sr = c.Sr, lam = c.lam;
-  const double ps = P.kt * si;
+  const double ps = P.kt * c.z[3];
   const double p = X[0] * c.pref, q = X[1] * c.pref, dl = X[2], dls = X[3];
-  const double Pt = p + ps;
+  w.Pt = p + ps;
   e.p = p;
   e.q = q;
-  Grad& gp = e.gp;
-  Grad& gq = e.gq;
-  Grad gPt;
-  zero<N>(gp);
-  zero<N>(gq);
-  zero<N>(gPt);
-  if (N > 0) gp[0] = gq[1] = gPt[0] = c.pref;
-  if (dz) gPt[Z + 3] = P.kt;
-
-  // flow directions (model/flow.hpp) and their partials in (q, P)
-  Partials2 mv{0, 0, 0}, mq{0, 0, 0};
+  zero<N>(e.gp);
+  zero<N>(e.gq);
+  zero<N>(w.gPt);
+  if (N > 0) e.gp[0] = e.gq[1] = w.gPt[0] = c.pref;
+  if (N == 8) w.gPt[Z + 3] = P.kt;
   if (c.lc) {
     if (N == 0) {
-      const FlowDirection<double> f = lc_flow(q, Pt, P);
-      mv.f = f.m_v;
-      mq.f = f.m_q;
+      const FlowDirection<double> f = lc_flow(q, w.Pt, P);
+      w.mv.f = f.m_v;
+      w.mq.f = f.m_q;
     } else {
-      const FlowDirection<D2> f = lc_flow(D2::variable(q, 0), D2::variable(Pt, 1), P);
-      mv = partials(f.m_v);
-      mq = partials(f.m_q);
+      const FlowDirection<D2> f = lc_flow(D2::variable(q, 0), D2::variable(w.Pt, 1), P);
+      w.mv = partials(f.m_v);
+      w.mq = partials(f.m_q);
     }
   }
-  Grad gmv, gmq, gdmp, gdsp, geps;
-  lin2<N>(gmv, mv.fx, gq, mv.fy, gPt);
-  lin2<N>(gmq, mq.fx, gq, mq.fy, gPt);
-  e.dev_mp = dl * mv.f;
+  Grad gmv;
+  lin2<N>(gmv, w.mv.fx, e.gq, w.mv.fy, w.gPt);
+  e.dev_mp = dl * w.mv.f;
   e.dev_sp = -dls;
-  scale<N>(gdmp, dl, gmv);
-  zero<N>(gdsp);
+  scale<N>(w.gdmp, dl, gmv);
+  zero<N>(w.gdsp);
   if (N > 0) {
-    gdmp[2] += mv.f;
-    gdsp[3] = -1.0;
+    w.gdmp[2] += w.mv.f;
+    w.gdsp[3] = -1.0;
   }
-  const double eps_e = c.z[0] - e.dev_mp - e.dev_sp;
-  lin2<N>(geps, -1.0, gdmp, -1.0, gdsp);
-  if (dz) geps[Z + 0] += 1.0;
+}
 
-  // elasticity (model/elasticity.hpp): p_el and K_sec with their partials in (eps_e, Sr)
-  Partials2 pe, K;
+// Elasticity (model/elasticity.hpp): p_el and G = (G/K) K_sec at the elastic strain, and the
+// trial deviatoric stress q_tr with the step's secant shear modulus.
+template <int N>
+inline void elastic_trial(const Ctx& c, Linearised& e, Scratch& w) {
+  using D2 = Dual<2>;
+  constexpr bool dz = N == 8;
+  constexpr int Z = 4;
+  const CasmfParams& P = *c.P;
+  const double eps_e = c.z[0] - e.dev_mp - e.dev_sp;
+  Grad geps;
+  lin2<N>(geps, -1.0, w.gdmp, -1.0, w.gdsp);
+  if (dz) geps[Z + 0] += 1.0;
+  Partials2 pe, K;  // p_el and K_sec with their partials in (eps_e, Sr)
   if (N == 0) {
-    const ElasticStep<double> el = elastic_step(c.pn, eps_e, Sr, c.v, P);
+    const ElasticStep<double> el = elastic_step(c.pn, eps_e, c.Sr, c.v, P);
     pe = {el.p, 0, 0};
     K = {el.K_sec, 0, 0};
   } else if (!dz) {  // Sr is a constant of the Newton iterations
-    const ElasticStep<Dual<1>> el = elastic_step(c.pn, Dual<1>::variable(eps_e, 0), Sr, c.v, P);
+    const ElasticStep<Dual<1>> el = elastic_step(c.pn, Dual<1>::variable(eps_e, 0), c.Sr, c.v, P);
     pe = {el.p.v, el.p.d[0], 0};
     K = {el.K_sec.v, el.K_sec.d[0], 0};
   } else {
     const ElasticStep<D2> el =
-        elastic_step(c.pn, D2::variable(eps_e, 0), D2::variable(Sr, 1), c.v, P);
+        elastic_step(c.pn, D2::variable(eps_e, 0), D2::variable(c.Sr, 1), c.v, P);
     pe = partials(el.p);
     K = partials(el.K_sec);
   }
-  Grad gpe;
-  scale<N>(gpe, pe.fx, geps);
+  scale<N>(w.gpe, pe.fx, geps);
   scale<N>(e.gG, c.shear * K.fx, geps);
   if (dz) {
-    gpe[Z + 3] += pe.fy * c.dSr;
+    w.gpe[Z + 3] += pe.fy * c.dSr;
     e.gG[Z + 3] += c.shear * K.fy * c.dSr;
   }
   e.G = c.shear * K.f;
-  const double G = e.G;
-
-  // trial deviatoric stress with the step's secant shear modulus
+  e.r[0] = pe.f;  // p_el, until the residual is formed
+  const double G = e.G, b = c.z[1], cc = c.z[2];
   double q2 = 1.5 * (c.ss + 4.0 * G * b + 4.0 * G * G * cc);
   Grad gq2;
   scale<N>(gq2, 6.0 * (b + 2.0 * G * cc), e.gG);
@@ -164,103 +169,134 @@ void linearise(const Ctx& c, const double* X, Linearised& e) {
   }
   e.qtr = std::sqrt(q2);
   scale<N>(e.gqt, e.qtr > 0.0 ? 0.5 / e.qtr : 0.0, gq2);
+}
 
-  // deviatoric plastic strain: the flow rule's, or in the corner whatever returns q to zero
+// The deviatoric plastic strain (the flow rule's, or in the corner whatever returns q to zero)
+// and the elasticity residuals r0, r1.
+template <int N>
+inline void elasticity_residuals(const Ctx& c, const double* X, Linearised& e, Scratch& w) {
+  const double G = e.G, dl = X[2];
   e.deq_mp = 0.0;
-  Grad gdeq;
-  zero<N>(gdeq);
+  zero<N>(w.gdeq);
   if (c.lc && e.qtr > 0.0) {
     if (c.corner) {
       e.deq_mp = e.qtr / (3.0 * G);
-      lin2<N>(gdeq, 1.0 / (3.0 * G), e.gqt, -e.deq_mp / G, e.gG);
+      lin2<N>(w.gdeq, 1.0 / (3.0 * G), e.gqt, -e.deq_mp / G, e.gG);
     } else {
-      e.deq_mp = dl * mq.f;
-      scale<N>(gdeq, dl, gmq);
-      if (N > 0) gdeq[2] += mq.f;
+      Grad gmq;
+      lin2<N>(gmq, w.mq.fx, e.gq, w.mq.fy, w.gPt);
+      e.deq_mp = dl * w.mq.f;
+      scale<N>(w.gdeq, dl, gmq);
+      if (N > 0) w.gdeq[2] += w.mq.f;
     }
   }
-
-  // r0, r1: elasticity
   const double ip = 1.0 / c.pref;
-  e.r[0] = (p - pe.f) * ip;
-  lin2<N>(e.gr[0], ip, gp, -ip, gpe);
+  e.r[0] = (e.p - e.r[0]) * ip;
+  lin2<N>(e.gr[0], ip, e.gp, -ip, w.gpe);
   if (c.corner) {
     e.r[1] = X[1];
     zero<N>(e.gr[1]);
     if (N > 0) e.gr[1][1] = 1.0;
   } else {
-    e.r[1] = (q - (e.qtr - 3.0 * G * e.deq_mp)) * ip;
+    e.r[1] = (e.q - (e.qtr - 3.0 * G * e.deq_mp)) * ip;
     for (int k = 0; k < N; ++k)
-      e.gr[1][k] = (gq[k] - e.gqt[k] + 3.0 * (e.deq_mp * e.gG[k] + G * gdeq[k])) * ip;
+      e.gr[1][k] = (e.gq[k] - e.gqt[k] + 3.0 * (e.deq_mp * e.gG[k] + G * w.gdeq[k])) * ip;
   }
+}
 
-  // pc(p0*_{n+1}) with ln(p0*_{n+1}/Pr) = ln(p0*_n/Pr) + h (model/hardening.hpp, yield.hpp)
+// pc(p0*_{n+1}) with ln(p0*_{n+1}/Pr) = ln(p0*_n/Pr) + h (model/hardening.hpp, yield.hpp), and
+// R_{n+1} (model/hardening.hpp, evolve_R).
+template <int N>
+inline void hardening(const Ctx& c, Linearised& e, Scratch& w) {
+  constexpr int Z = 4;
+  const CasmfParams& P = *c.P;
   const double A = c.v / (P.lambda0 - P.kappa);
-  const double h = A * (Sr * e.dev_sp + e.dev_mp);
+  const double h = A * (c.Sr * e.dev_sp + e.dev_mp);
   Grad gh;
-  lin2<N>(gh, A * Sr, gdsp, A, gdmp);
-  if (dz) gh[Z + 3] += A * c.dSr * e.dev_sp;
-  const double kk = (P.lambda0 - P.kappa) / (lam - P.kappa);
+  lin2<N>(gh, A * c.Sr, w.gdsp, A, w.gdmp);
+  if (N == 8) gh[Z + 3] += A * c.dSr * e.dev_sp;
+  const double kk = (P.lambda0 - P.kappa) / (c.lam - P.kappa);
   const double L = c.ln_p0n + h;
   e.pc = P.Pr * std::exp(kk * L);
-  Grad gpc;
-  scale<N>(gpc, e.pc * kk, gh);
-  if (dz) gpc[Z + 3] += e.pc * L * (-kk / (lam - P.kappa) * c.dlam);
-
-  // R_{n+1} (model/hardening.hpp, evolve_R)
-  Grad gR;
-  zero<N>(gR);
+  scale<N>(w.gpc, e.pc * kk, gh);
+  if (N == 8) w.gpc[Z + 3] += e.pc * L * (-kk / (c.lam - P.kappa) * c.dlam);
+  zero<N>(w.gR);
   e.R = 1.0;
   if (P.subloading) {
     const double E1 = (1.0 - c.Rn) * std::exp(-P.R0 * (std::abs(e.dev_mp) + e.deq_mp));
     e.R = 1.0 - E1;
-    lin2<N>(gR, E1 * P.R0 * (e.dev_mp < 0.0 ? -1.0 : 1.0), gdmp, E1 * P.R0, gdeq);
+    lin2<N>(w.gR, E1 * P.R0 * (e.dev_mp < 0.0 ? -1.0 : 1.0), w.gdmp, E1 * P.R0, w.gdeq);
   }
+}
 
-  // r2: LC consistency, the subloading yield function (model/yield.hpp)
-  if (c.lc) {
-    Partials2 eb;
-    if (N == 0) {
-      eb = {eta_bar_pow(q, Pt, P), 0, 0};
-    } else {
-      eb = partials(eta_bar_pow(D2::variable(q, 0), D2::variable(Pt, 1), P));
-    }
-    const bool apex = P.subloading_form == SubloadingForm::apex;
-    const double size = apex ? e.R * (e.pc + ps) : e.R * e.pc + ps;
-    Grad gsize;
-    lin2<N>(gsize, apex ? e.pc + ps : e.pc, gR, e.R, gpc);
-    if (dz) gsize[Z + 3] += (apex ? e.R : 1.0) * P.kt;
-    e.r[2] = eb.f + std::log(Pt / size) / c.ln_rc;
-    const double a1 = 1.0 / (Pt * c.ln_rc), a2 = -1.0 / (size * c.ln_rc);
-    for (int k = 0; k < N; ++k)
-      e.gr[2][k] = eb.fx * gq[k] + eb.fy * gPt[k] + a1 * gPt[k] + a2 * gsize[k];
-  } else {
-    e.r[2] = dl;
+// r2: LC consistency, the subloading yield function (model/yield.hpp), or dlambda_m.
+template <int N>
+inline void lc_residual(const Ctx& c, const double* X, Linearised& e, const Scratch& w) {
+  using D2 = Dual<2>;
+  const CasmfParams& P = *c.P;
+  if (!c.lc) {
+    e.r[2] = X[2];
     zero<N>(e.gr[2]);
     if (N > 0) e.gr[2][2] = 1.0;
+    return;
   }
-
-  // r3: SI consistency, s0_{n+1} (model/hardening.hpp, harden_s0) against the suction
-  if (c.si) {
-    const double B = -c.v / (lam - P.kappa_s);
-    const double w = e.dev_sp + Sr * e.dev_mp;
-    e.s0 = (c.s0n + kAtmosphere) * std::exp(B * w) - kAtmosphere;
-    Grad gw;
-    lin2<N>(gw, 1.0, gdsp, Sr, gdmp);
-    const double sa = e.s0 + kAtmosphere, ia = 1.0 / (si + kAtmosphere);
-    e.r[3] = (e.s0 - si) * ia;
-    scale<N>(e.gr[3], sa * B * ia, gw);
-    if (dz) {
-      const double dw = e.dev_mp * c.dSr;
-      const double dB = c.v / ((lam - P.kappa_s) * (lam - P.kappa_s)) * c.dlam;
-      e.gr[3][Z + 3] += sa * (B * dw + w * dB) * ia - ia - (e.s0 - si) * ia * ia;
-    }
+  const double ps = P.kt * c.z[3], Pt = w.Pt;
+  Partials2 eb;
+  if (N == 0) {
+    eb = {eta_bar_pow(e.q, Pt, P), 0, 0};
   } else {
+    eb = partials(eta_bar_pow(D2::variable(e.q, 0), D2::variable(Pt, 1), P));
+  }
+  const bool apex = P.subloading_form == SubloadingForm::apex;
+  const double size = apex ? e.R * (e.pc + ps) : e.R * e.pc + ps;
+  Grad gsize;
+  lin2<N>(gsize, apex ? e.pc + ps : e.pc, w.gR, e.R, w.gpc);
+  if (N == 8) gsize[4 + 3] += (apex ? e.R : 1.0) * P.kt;
+  e.r[2] = eb.f + std::log(Pt / size) / c.ln_rc;
+  const double a1 = 1.0 / (Pt * c.ln_rc), a2 = -1.0 / (size * c.ln_rc);
+  for (int k = 0; k < N; ++k)
+    e.gr[2][k] = eb.fx * e.gq[k] + eb.fy * w.gPt[k] + a1 * w.gPt[k] + a2 * gsize[k];
+}
+
+// r3: SI consistency, s0_{n+1} (model/hardening.hpp, harden_s0) against the suction, or
+// dlambda_s.
+template <int N>
+inline void si_residual(const Ctx& c, const double* X, Linearised& e, const Scratch& w) {
+  const CasmfParams& P = *c.P;
+  if (!c.si) {
     e.s0 = 0.0;  // not needed: s0_{n+1} comes from the hardening law after convergence
-    e.r[3] = dls;
+    e.r[3] = X[3];
     zero<N>(e.gr[3]);
     if (N > 0) e.gr[3][3] = 1.0;
+    return;
   }
+  const double si = c.z[3], lam = c.lam;
+  const double B = -c.v / (lam - P.kappa_s);
+  const double wv = e.dev_sp + c.Sr * e.dev_mp;
+  e.s0 = (c.s0n + kAtmosphere) * std::exp(B * wv) - kAtmosphere;
+  Grad gw;
+  lin2<N>(gw, 1.0, w.gdsp, c.Sr, w.gdmp);
+  const double sa = e.s0 + kAtmosphere, ia = 1.0 / (si + kAtmosphere);
+  e.r[3] = (e.s0 - si) * ia;
+  scale<N>(e.gr[3], sa * B * ia, gw);
+  if (N == 8) {
+    const double dw = e.dev_mp * c.dSr;
+    const double dB = c.v / ((lam - P.kappa_s) * (lam - P.kappa_s)) * c.dlam;
+    e.gr[3][4 + 3] += sa * (B * dw + wv * dB) * ia - ia - (e.s0 - si) * ia * ia;
+  }
+}
+
+// The residual at X with dr/dX (N >= 4) and dr/dz (N == 8); N == 0 gives the values alone.
+template <int N>
+void linearise(const Ctx& c, const double* X, Linearised& e) {
+  static_assert(N == 0 || N == 4 || N == 8, "values, d/dX, or d/dX and d/dz");
+  Scratch w;
+  plastic_volumetric<N>(c, X, e, w);
+  elastic_trial<N>(c, e, w);
+  elasticity_residuals<N>(c, X, e, w);
+  hardening<N>(c, e, w);
+  lc_residual<N>(c, X, e, w);
+  si_residual<N>(c, X, e, w);
 }
 
 // ---- the oracle: the same residual through dual numbers ----
