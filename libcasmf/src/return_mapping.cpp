@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <new>
+#include <type_traits>
 
 #include "casmf/integrate.hpp"
 #include "step.hpp"
@@ -97,6 +99,8 @@ StepInput sub_step(const StepInput& in, int k, int N) {
   return sub;
 }
 
+static_assert(std::is_trivially_destructible_v<StepResult>, "results are reset in place");
+
 // Equal bit patterns: the suction terms of a and b are then the same numbers.
 bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -152,8 +156,9 @@ void CasmfModel::integrate_many(const MaterialState* n, const StepInput* in, Ste
                       (x.prescribed_suction ? same_bits(x.si_np1, in[i - 1].si_np1)
                                             : same_bits(x.T_np1, in[i - 1].T_np1));
     if (!same) st = detail::suction_terms(p_, x);
-    out[i] = StepResult();
-    integrate_into(n[i], x, st, opt, out[i]);
+    // a fresh result in place (StepResult is trivially destructible): no temporary and copy
+    StepResult* r = new (&out[i]) StepResult;
+    integrate_into(n[i], x, st, opt, *r);
   }
 }
 
