@@ -22,11 +22,6 @@ struct CasmfModel::SuctionTerms {
 namespace detail {
 
 CasmfModel::SuctionTerms suction_terms(const CasmfParams& P, const StepInput& in);
-// true when a and b give the same suction terms (same temperature or prescribed suction)
-inline bool same_suction(const StepInput& a, const StepInput& b) {
-  return a.prescribed_suction == b.prescribed_suction &&
-         (a.prescribed_suction ? a.si_np1 == b.si_np1 : a.T_np1 == b.T_np1);
-}
 
 // The elastic predictor of a step and everything the ways of ending it share.
 struct Step {
