@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench_scene.hpp"
 #include "casmf/io/output.hpp"
 #include "casmf/io/plot.hpp"
 #include "casmf/sph/mechanics.hpp"
@@ -45,24 +46,6 @@ double memory_per_particle(const sph::Model& m) {
   return t / double(P.n_real);
 }
 
-// A square of n x n particles with zero-flux mirrors, a temperature-dependent conductivity.
-nlohmann::json square_scene(int n) {
-  const double dx = 0.01, L = n * dx;
-  return {{"dx_m", dx},
-          {"physics", {"thermal"}},
-          {"materials",
-           {{"m",
-             {{"rho_c_J_m3K", 2e6}, {"lambda_W_mK", {{"type", "exp"}, {"a", 1.0}, {"b", 0.05}}}}}}},
-          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
-          {"boundaries",
-           {{{"side", "x_min"}, {"condition", "temperature"}, {"T_C", -5.0}},
-            {{"side", "x_max"}, {"condition", "zero_flux"}},
-            {{"side", "y_min"}, {"condition", "zero_flux"}},
-            {{"side", "y_max"}, {"condition", "zero_flux"}}}},
-          {"initial", {{"T_C", 2.0}}},
-          {"time", {{"end_s", 1.0}}}};
-}
-
 struct KernelRate {
   double rate_only = 0, full_step = 0;  // particle-steps per second
 };
@@ -97,71 +80,77 @@ struct WPRow {
   double wall = 0, e2 = 0, einf = 0;
 };
 
-int bench_sph(const std::vector<std::string>& argv) {
-  const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
-  set_threads(a);
-  const std::string out = a.option("out", "out/bench/sph");
-  const double secs = std::stod(a.option("seconds", "1.0"));
-  const bool full = a.flag("full"), quick = a.flag("quick");
-  make_output_dir(out);
+// One run of a heat scene of data/scenes against its reference, at spacing dx (> 0) and, for
+// CVODE, relative tolerance tol; printed as it ends.
+WPRow work_precision_run(const std::string& name, const std::string& method, double dx,
+                         double tol) {
+  sph::SceneOverrides o;
+  o.vtu = false;
+  if (dx > 0) o.dx = dx;
+  if (method == "cvode") {
+    o.integrator = "cvode";
+    o.rtol = tol;
+  }
+  auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
+  sph::RunOptions ro;
+  ro.progress = true;
+  const sph::RunResult r = sph::run_with_references(*m, ro);
+  WPRow w{name,
+          method,
+          m->scene.dx,
+          tol,
+          m->P().n_real,
+          r.steps,
+          r.wall_s,
+          r.errors.back().e_2,
+          r.errors.back().e_inf};
+  std::printf(
+      "%-28s %-8s dx %-6g tol %-6g particles %7zu steps %7ld wall %8.3f s  e_2 %.3e  e_inf "
+      "%.3e\n",
+      name.c_str(), method.c_str(), w.dx, tol, w.particles, w.steps, w.wall, w.e2, w.einf);
+  std::fflush(stdout);
+  return w;
+}
+
+// The work-precision runs: explicit at several dx, CVODE at several tolerances.
+std::vector<WPRow> work_precision(bool quick, bool full) {
   std::vector<WPRow> rows;
-  auto one = [&](const std::string& name, const std::string& method, double dx, double tol) {
-    sph::SceneOverrides o;
-    o.vtu = false;
-    if (dx > 0) o.dx = dx;
-    if (method == "cvode") {
-      o.integrator = "cvode";
-      o.rtol = tol;
-    }
-    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json", o));
-    sph::RunOptions ro;
-    ro.progress = true;
-    const sph::RunResult r = sph::run_with_references(*m, ro);
-    WPRow w{name,
-            method,
-            m->scene.dx,
-            tol,
-            m->P().n_real,
-            r.steps,
-            r.wall_s,
-            r.errors.back().e_2,
-            r.errors.back().e_inf};
-    std::printf(
-        "%-28s %-8s dx %-6g tol %-6g particles %7zu steps %7ld wall %8.3f s  e_2 %.3e  e_inf "
-        "%.3e\n",
-        name.c_str(), method.c_str(), w.dx, tol, w.particles, w.steps, w.wall, w.e2, w.einf);
-    std::fflush(stdout);
-    rows.push_back(w);
-  };
   const std::vector<double> dxs =
       quick ? std::vector<double>{0.04, 0.02} : std::vector<double>{0.04, 0.02, 0.01, 0.005};
   for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
-    for (double dx : dxs) one(n, "explicit", dx, 0.0);
+    for (double dx : dxs) rows.push_back(work_precision_run(n, "explicit", dx, 0.0));
   for (const char* n : {"conduction_lambda1", "conduction_exp4T"})
-    for (double tol : {1e-4, 1e-6, 1e-8}) one(n, "cvode", 0.01, tol);
+    for (double tol : {1e-4, 1e-6, 1e-8}) rows.push_back(work_precision_run(n, "cvode", 0.01, tol));
   for (const char* n :
        {"advection_diffusion_pe028", "advection_diffusion_pe05", "advection_diffusion_pe12"})
     for (double dx : dxs) {
       if (dx < 0.01 && !full) continue;  // 86,400 particles: --full only
-      one(n, "explicit", dx, 0.0);
+      rows.push_back(work_precision_run(n, "explicit", dx, 0.0));
     }
+  return rows;
+}
+
+std::string work_precision_csv(const std::vector<WPRow>& rows) {
   std::ostringstream csv;
   csv.precision(8);
   csv << "scene,method,dx_m,tolerance,particles,steps,wall_s,e_2,e_inf\n";
   for (const WPRow& w : rows)
     csv << w.scene << "," << w.method << "," << w.dx << "," << w.tol << "," << w.particles << ","
         << w.steps << "," << w.wall << "," << w.e2 << "," << w.einf << "\n";
-  const std::string path = (std::filesystem::path(out) / "work_precision.csv").string();
-  write_file_atomic(path, csv.str());
-  std::printf("written %s\n", path.c_str());
+  return csv.str();
+}
 
-  // heat kernel alone at 1e4 and 1e5 particles, 1 and 2 threads
+// The heat kernel alone on the square of data/bench/heat_square.json at 1e4 and 1e5 particles,
+// 1 and 2 threads: heat_kernel_rates.csv in `out`.
+void heat_kernel_rates(const std::string& out, double secs) {
   std::ostringstream rates;
   rates << "particles,threads,neighbours_mean,bytes_per_particle,rate_particle_steps_per_s,"
            "step_particle_steps_per_s\n";
   const int max_threads = omp_get_max_threads();
+  BenchScene sc = load_bench_scene("heat_square");
   for (int n : {100, 316}) {
-    auto m = sph::build_model(sph::scene_from_json(square_scene(n), "bench-square", {}));
+    set_square(sc.j, n);
+    auto m = sph::build_model(sph::scene_from_json(sc.j, sc.file, {}));
     const double mem = memory_per_particle(*m);
     for (int t : {1, 2}) {
       omp_set_num_threads(t);
@@ -176,7 +165,19 @@ int bench_sph(const std::vector<std::string>& argv) {
   }
   omp_set_num_threads(max_threads);
   write_file_atomic((std::filesystem::path(out) / "heat_kernel_rates.csv").string(), rates.str());
+}
 
+int bench_sph(const std::vector<std::string>& argv) {
+  const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
+  set_threads(a);
+  const std::string out = a.option("out", "out/bench/sph");
+  const double secs = std::stod(a.option("seconds", "1.0"));
+  make_output_dir(out);
+  const std::vector<WPRow> rows = work_precision(a.flag("quick"), a.flag("full"));
+  const std::string path = (std::filesystem::path(out) / "work_precision.csv").string();
+  write_file_atomic(path, work_precision_csv(rows));
+  std::printf("written %s\n", path.c_str());
+  heat_kernel_rates(out, secs);
   // the figure: a script beside the code that wrote the data
   run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_work_precision.py",
            {path, (std::filesystem::path(out) / "work_precision.png").string()});
@@ -188,22 +189,6 @@ const BenchRegistrar sph_bench({"sph", "bench sph [--out DIR] [--quick] [--full]
                                 bench_sph});
 
 // ---- casmf bench sph-mechanics ----
-
-// An n x n CASM-F element (Table 3, S1) inside 3 driven layers, sheared at 10 1/s.
-nlohmann::json shear_square(int n, double skin) {
-  const double dx = 0.01, L = n * dx;
-  return {{"dx_m", dx},
-          {"physics", {"mechanical"}},
-          {"bodies", {{{"name", "b"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "m"}}}},
-          {"mechanical",
-           {{"materials",
-             {{"m",
-               {{"model", "casm-f"}, {"file", data_dir() + "/params/table3.json"}, {"Sr", 0.75}}}}},
-            {"initial", {{"b", {{"p_star_Pa", 1.5e5}, {"si_Pa", 1.2e6}}}}},
-            {"neighbour_skin_over_dx", skin},
-            {"driven", {{{"body", "b"}, {"gradient_1_s", {0.0, 10.0, 0.0, 0.0}}}}}}},
-          {"time", {{"end_s", 1.0}}}};
-}
 
 int bench_sph_mechanics(const std::vector<std::string>& argv) {
   const Args a = parse(argv, {"out", "steps"}, {"quick"});
@@ -217,13 +202,16 @@ int bench_sph_mechanics(const std::vector<std::string>& argv) {
   const int max_threads = omp_get_max_threads();
   std::vector<int> sizes = {100};
   if (!quick) sizes.push_back(316);
+  // an n x n CASM-F element inside 3 driven layers, sheared at 10 1/s
+  BenchScene sc = load_bench_scene("shear_square");
   for (int n : sizes)
     for (double skin : {0.3, -1.0})
       for (int t : {1, 2}) {
         if (skin < 0 && n > 100) continue;
         omp_set_num_threads(t);
-        const std::string file = data_dir() + "/scenes/bench_shear.json";
-        auto m = sph::build_model(sph::scene_from_json(shear_square(n, skin), file, {}));
+        set_square(sc.j, n);
+        sc.j.at("mechanical")["neighbour_skin_over_dx"] = skin;
+        auto m = sph::build_model(sph::scene_from_json(sc.j, sc.file, {}));
         sph::Mechanics mech(*m);
         const long steps = std::stol(a.option("steps", n > 100 ? "10" : "40"));
         const double dt = mech.stable_dt();

@@ -1,11 +1,11 @@
 // casmf bench thm [--out DIR] [--quick] [--steps N]: particle-steps per second of the full
 // coupled thermo-hydro-mechanical step with CASM-F (heat by explicit Euler with latent heat,
 // pore water by TPI, one CASM-F mechanical step per macro step in real time) on a square block
-// of frozen clay (data/params/table5_clay.json) at 100 x 100 and 316 x 316 particles, dx 0.1 m,
-// on 1 and 2 threads, with the time split among heat, water, mechanics (and its own split) and
-// the heat/water geometry. The block starts at -5 degC with its top tenth at +5 degC and the
-// top face held at +5 degC, so thawed and frozen particles (and the front between them) are both
-// in the step. Writes thm_rates.csv and summary.json into DIR.
+// of frozen clay (data/bench/thm_block.json with data/params/table5_clay.json) at 100 x 100 and
+// 316 x 316 particles, dx 0.1 m, on 1 and 2 threads, with the time split among heat, water,
+// mechanics (and its own split) and the heat/water geometry. The block starts at -5 degC with its
+// top tenth at +5 degC and the top face held at +5 degC, so thawed and frozen particles (and the
+// front between them) are both in the step. Writes thm_rates.csv and summary.json into DIR.
 #include <omp.h>
 
 #include <algorithm>
@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench_scene.hpp"
 #include "casmf/integrate.hpp"
 #include "casmf/io/output.hpp"
 #include "casmf/relations/suction.hpp"
@@ -32,47 +33,15 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-// The n x n block of frozen clay, walls on the bottom (no-slip) and sides (free-slip), gravity,
-// drained top, hydrostatic water to the top.
-json thm_block(int n, double end_s) {
-  const double dx = 0.1, L = n * dx;
-  const std::string mat = data_dir() + "/params/table5_clay.json";
-  return {
-      {"name", "bench_thm"},
-      {"dimension", 2},
-      {"dx_m", dx},
-      {"physics", {"thermal", "hydraulic", "mechanical"}},
-      {"materials", {{"clay", {{"file", mat}, {"porosity", 0.4}}}}},
-      {"bodies", {{{"name", "block"}, {"rectangle_m", {0.0, 0.0, L, L}}, {"material", "clay"}}}},
-      {"boundaries",
-       {{{"name", "top"}, {"side", "y_max"}, {"condition", "temperature"}, {"T_C", 5.0}},
-        {{"name", "bottom"}, {"side", "y_min"}, {"condition", "zero_flux"}},
-        {{"name", "left"}, {"side", "x_min"}, {"condition", "zero_flux"}},
-        {{"name", "right"}, {"side", "x_max"}, {"condition", "zero_flux"}}}},
-      {"initial",
-       {{"T_C", -5.0},
-        {"regions", {{{"box_m", {-1.0, 0.9 * L, L + 1.0, L + 1.0}}, {"T_C", 5.0}}}}}},
-      {"hydraulic",
-       {{"integrator", "tpi"},
-        {"alpha", 0.5},
-        {"sweeps", 1},
-        {"Kl_Pa", 1e7},
-        {"materials", {{"clay", {{"k_m_s", 1e-8}, {"k_frozen_m_s", 1e-12}}}}},
-        {"boundaries",
-         {{{"boundary", "top"}, {"type", "drained"}, {"pl_Pa", 0.0}},
-          {{"boundary", "bottom"}, {"type", "impermeable"}}}},
-        {"initial", {{"water_table_m", L}}}}},
-      {"mechanical",
-       {{"materials", {{"clay", {{"model", "casm-f"}, {"file", mat}}}}},
-        {"initial", {{"block", {{"p_star_Pa", 50e3}}}}},
-        {"gravity_m_s2", {0.0, -9.81}},
-        {"damping", {{"eta", 0.01}}},
-        {"walls",
-         {{{"body", "block"}, {"side", "x_min"}, {"type", "free_slip"}},
-          {{"body", "block"}, {"side", "x_max"}, {"type", "free_slip"}},
-          {{"body", "block"}, {"side", "y_min"}, {"type", "no_slip"}}}}}},
-      {"coupling", {{"mechanical_steps", 1}, {"time_scaling_max", 1.0}}},
-      {"time", {{"end_s", end_s}, {"vtu_interval_s", 0.0}}}};
+// The n x n block of frozen clay of data/bench/thm_block.json, sized: L = n dx, the top tenth
+// warm, water to the top, the run's end time.
+json thm_block(const BenchScene& sc, int n, double end_s) {
+  json j = sc.j;
+  const double L = set_square(j, n);
+  j.at("initial").at("regions").at(0)["box_m"] = {-1.0, 0.9 * L, L + 1.0, L + 1.0};
+  j.at("hydraulic").at("initial")["water_table_m"] = L;
+  j.at("time")["end_s"] = end_s;
+  return j;
 }
 
 struct Rate : CoupledSplit {
@@ -83,19 +52,19 @@ struct Rate : CoupledSplit {
   double loop = 0, wall = 0, rate = 0;
 };
 
-Rate measure(int n, int threads, long steps) {
+Rate measure(const BenchScene& sc, int n, int threads, long steps) {
   omp_set_num_threads(threads);
-  const std::string file = data_dir() + "/scenes/bench_thm.json";  // names only: not read
+  const std::string& file = sc.file;
   sph::SceneOverrides o;
   o.vtu = false;
   // the macro step is the smaller of the solid CFL step and the heat limit: size the end time
   // from a first build so that the run takes about `steps` macro steps
   double dt = 0.0;
   {
-    auto m0 = sph::build_model(sph::scene_from_json(thm_block(n, 1.0), file, o));
+    auto m0 = sph::build_model(sph::scene_from_json(thm_block(sc, n, 1.0), file, o));
     dt = std::min(m0->mech->stable_dt(), sph::step_limits(*m0).dt);
   }
-  auto m = sph::build_model(sph::scene_from_json(thm_block(n, steps * dt), file, o));
+  auto m = sph::build_model(sph::scene_from_json(thm_block(sc, n, steps * dt), file, o));
   sph::RunOptions ro;
   ro.progress = false;
   const sph::RunResult r = sph::run(*m, ro);
@@ -128,9 +97,11 @@ int bench_thm(const std::vector<std::string>& argv) {
   const bool quick = a.flag("quick");
   make_output_dir(out);
   // the 1e4 scene as a file, for `casmf sph --check` and for reading
+  const BenchScene sc = load_bench_scene("thm_block");
   write_file_atomic((fs::path(out) / "bench_thm_100.json").string(),
-                    thm_block(100, 0.01).dump(2) + "\n");
+                    thm_block(sc, 100, 0.01).dump(2) + "\n");
   Provenance prov("bench thm", argv_strings(argv));
+  prov.add_input(sc.file);
   prov.add_input(data_dir() + "/params/table5_clay.json");
   const int max_threads = omp_get_max_threads();
   std::vector<int> sizes = {100};
@@ -141,7 +112,7 @@ int bench_thm(const std::vector<std::string>& argv) {
       const long steps = a.options.count("steps") ? std::stol(a.options.at("steps"))
                          : n > 100                ? 30
                                                   : 200;
-      rows.push_back(measure(n, t, steps));
+      rows.push_back(measure(sc, n, t, steps));
       const Rate& w = rows.back();
       std::printf(
           "thm: %6zu particles (%zu solid; at the end %zu thawed, %zu plastic, %zu sub-stepped), "
@@ -168,7 +139,7 @@ int bench_thm(const std::vector<std::string>& argv) {
   const std::string path = (fs::path(out) / "thm_rates.csv").string();
   write_file_atomic(path, csv.str());
   json s;
-  s["scene"] = thm_block(100, 0.0);
+  s["scene"] = thm_block(sc, 100, 0.0);
   s["rate"] = "macro steps x real particles / (heat + water + mechanics + geometry seconds)";
   s["provenance"] = prov.finish();
   write_file_atomic((fs::path(out) / "summary.json").string(), s.dump(2) + "\n");

@@ -25,6 +25,14 @@ add_executable(test_app app/test_case_report.cpp)
 target_link_libraries(test_app PRIVATE GTest::gtest_main casmf_report)
 set_target_properties(test_app PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(test_app DISCOVERY_TIMEOUT 120 TEST_PREFIX "app.")
+# The bench scenes of data/bench as the benches load and size them (app/bench_scene.hpp).
+add_executable(test_bench_scenes app/test_bench_scenes.cpp ${CMAKE_SOURCE_DIR}/app/bench_scene.cpp
+                                 ${CMAKE_SOURCE_DIR}/app/cli.cpp)
+target_include_directories(test_bench_scenes PRIVATE ${CMAKE_SOURCE_DIR}/app)
+target_link_libraries(test_bench_scenes PRIVATE GTest::gtest_main casmf_sph casmf_json)
+target_compile_definitions(test_bench_scenes PRIVATE CASMF_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+set_target_properties(test_bench_scenes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(test_bench_scenes DISCOVERY_TIMEOUT 120 TEST_PREFIX "app.")
 add_test(NAME app.reproduce_library_demo_reads_back
          COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:casmf_cli> -DONLY=library_demo
                  -DDIR=${CMAKE_BINARY_DIR}/test_out/reproduce_library_demo
