@@ -86,17 +86,12 @@ double read_substep_tolerance(const JsonReader& r, double dflt) {
   return v;
 }
 
-Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_tolerance) {
-  Stage st;
-  const std::string ts = r.string("type", "a stage type");
-  if (!parse_type(ts, st.type))
-    r.fail("type", "unknown stage type '" + ts +
-                       "' (expected temperature, isotropic, pq, triaxial_drained, "
-                       "triaxial_undrained, oedometric, simple_shear or mixed)");
+// The keys a stage of type t may hold.
+std::set<std::string> stage_keys(StageType t) {
   std::set<std::string> allowed = {"type",       "name",      "increments",
                                    "to_C",       "to_si",     "stop_when",
                                    "on_failure", "tolerance", "substep_tolerance"};
-  switch (st.type) {
+  switch (t) {
     case StageType::temperature:
       break;
     case StageType::isotropic:
@@ -121,7 +116,12 @@ Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_toler
       allowed.insert("control");
       break;
   }
-  r.only(allowed);
+  return allowed;
+}
+
+// What every stage type reads: name, increments, the end temperature, tolerances, on_failure.
+void read_stage_common(const JsonReader& r, const CasmfParams& P, double substep_tolerance,
+                       const std::string& ts, Stage& st) {
   st.name = r.string("name", "a stage name", ts);
   if (!r.has("increments")) r.fail("increments", "missing (number of increments, >= 1)");
   st.increments = r.integer("increments", "the number of increments");
@@ -145,6 +145,31 @@ Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_toler
   const std::string of = r.string("on_failure", "error or stop", "error");
   if (of != "error" && of != "stop") r.fail("on_failure", "expected \"error\" or \"stop\"");
   st.stop_on_failure = of == "stop";
+}
+
+// The six components of a mixed stage: {"s": net stress} or {"e": strain increment} each.
+void read_mixed_control(const JsonReader& r, Stage& st) {
+  if (!r.has("control")) r.fail("control", "missing: the mixed stage needs a control object");
+  const JsonReader c = r.object("control");
+  c.only({"xx", "yy", "zz", "xy", "yz", "zx"});
+  for (int i = 0; i < 6; ++i) {
+    if (!c.has(kComp[i]))
+      c.fail(kComp[i], "missing: each of the six components needs {\"s\": Pa} or {\"e\": -}");
+    const JsonReader ci = c.object(kComp[i]);
+    ci.only({"s", "e"});
+    if (ci.has("s") && ci.has("e")) ci.fail("s", "component is both stress- and strain-controlled");
+    if (ci.has("s")) {
+      st.control[i] = {Mode::stress, ci.number("s", "a net stress (Pa, tension +)")};
+    } else if (ci.has("e")) {
+      st.control[i] = {Mode::strain, ci.number("e", "a strain increment (-, tension +)")};
+    } else {
+      ci.fail("s", "missing: give \"s\" (net stress, Pa) or \"e\" (strain increment)");
+    }
+  }
+}
+
+// The targets of the stage's type.
+void read_stage_targets(const JsonReader& r, const std::string& ts, Stage& st) {
   auto need = [&](const std::string& k, const std::string& what) {
     if (!r.has(k)) r.fail(k, "missing: the " + ts + " stage needs " + what);
     return r.number(k, what);
@@ -153,67 +178,61 @@ Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_toler
     if (r.has(a) == r.has(b))
       r.fail(a, "the " + ts + " stage needs exactly one of " + a + ", " + b);
   };
+  const char* p_what = "a net mean stress p (Pa, compression +)";
+  const char* ea_what = "an axial strain increment (-, compression +)";
   switch (st.type) {
     case StageType::temperature:
       break;
     case StageType::isotropic:
       st.has_p = true;
-      st.p = need("p", "a net mean stress p (Pa, compression +)");
+      st.p = need("p", p_what);
       break;
     case StageType::pq:
       st.has_p = st.has_q = true;
-      st.p = need("p", "a net mean stress p (Pa, compression +)");
+      st.p = need("p", p_what);
       st.q = need("q", "a deviatoric stress q (Pa, axial compression +)");
       break;
     case StageType::triaxial_drained:
       one_of("axial_strain", "q");
-      if (r.has("q")) {
-        st.has_q = true;
+      st.has_q = r.has("q");
+      st.has_axial_strain = !st.has_q;
+      if (st.has_q)
         st.q = r.number("q", "a deviatoric stress q (Pa)");
-      } else {
-        st.has_axial_strain = true;
-        st.axial_strain = r.number("axial_strain", "an axial strain increment (-, compression +)");
-      }
+      else
+        st.axial_strain = r.number("axial_strain", ea_what);
       break;
     case StageType::triaxial_undrained:
       st.has_axial_strain = true;
-      st.axial_strain = need("axial_strain", "an axial strain increment (-, compression +)");
+      st.axial_strain = need("axial_strain", ea_what);
       break;
     case StageType::oedometric:
       one_of("axial_strain", "axial_stress");
-      if (r.has("axial_stress")) {
-        st.has_axial_stress = true;
+      st.has_axial_stress = r.has("axial_stress");
+      st.has_axial_strain = !st.has_axial_stress;
+      if (st.has_axial_stress)
         st.axial_stress = r.number("axial_stress", "an axial net stress (Pa, compression +)");
-      } else {
-        st.has_axial_strain = true;
-        st.axial_strain = r.number("axial_strain", "an axial strain increment (-, compression +)");
-      }
+      else
+        st.axial_strain = r.number("axial_strain", ea_what);
       break;
     case StageType::simple_shear:
       st.shear_strain = need("shear_strain", "an engineering shear strain gamma_zx (-)");
       break;
-    case StageType::mixed: {
-      if (!r.has("control")) r.fail("control", "missing: the mixed stage needs a control object");
-      const JsonReader c = r.object("control");
-      c.only({"xx", "yy", "zz", "xy", "yz", "zx"});
-      for (int i = 0; i < 6; ++i) {
-        if (!c.has(kComp[i]))
-          c.fail(kComp[i], "missing: each of the six components needs {\"s\": Pa} or {\"e\": -}");
-        const JsonReader ci = c.object(kComp[i]);
-        ci.only({"s", "e"});
-        if (ci.has("s") && ci.has("e"))
-          ci.fail("s", "component is both stress- and strain-controlled");
-        if (ci.has("s")) {
-          st.control[i] = {Mode::stress, ci.number("s", "a net stress (Pa, tension +)")};
-        } else if (ci.has("e")) {
-          st.control[i] = {Mode::strain, ci.number("e", "a strain increment (-, tension +)")};
-        } else {
-          ci.fail("s", "missing: give \"s\" (net stress, Pa) or \"e\" (strain increment)");
-        }
-      }
+    case StageType::mixed:
+      read_mixed_control(r, st);
       break;
-    }
   }
+}
+
+Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_tolerance) {
+  Stage st;
+  const std::string ts = r.string("type", "a stage type");
+  if (!parse_type(ts, st.type))
+    r.fail("type", "unknown stage type '" + ts +
+                       "' (expected temperature, isotropic, pq, triaxial_drained, "
+                       "triaxial_undrained, oedometric, simple_shear or mixed)");
+  r.only(stage_keys(st.type));
+  read_stage_common(r, P, substep_tolerance, ts, st);
+  read_stage_targets(r, ts, st);
   if (r.has("stop_when")) {
     const JsonReader sw = r.object("stop_when");
     sw.only({"eq_stage", "ea_stage", "ev_stage", "q", "si_below", "si_above"});
@@ -222,23 +241,9 @@ Stage read_stage(const JsonReader& r, const CasmfParams& P, double substep_toler
   return st;
 }
 
-}  // namespace
-
-PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
-  PathSpec spec;
-  spec.file = file;
-  const JsonReader top(j, file);
-  top.only({"material", "material_overrides", "initial", "stages", "name", "description",
-            "substep_tolerance"});
-  const double substep_tolerance = read_substep_tolerance(top, kDefaultSubstepTolerance);
-  spec.material = read_material(top, file, spec);
+// The initial temperature (temperature_C, si or the freezing point); returns the suction.
+double read_initial_temperature(const JsonReader& in, const CasmfModel& model, PathSpec& spec) {
   const CasmfParams& P = spec.material.params;
-  const CasmfModel model(P);
-
-  if (!top.has("initial")) top.fail("initial", "missing (the initial stress and suction)");
-  const JsonReader in = top.object("initial");
-  in.only({"p", "q", "stress", "p_star", "stress_star", "temperature_C", "si", "p0", "s0", "e0",
-           "OCR"});
   if (in.has("temperature_C") && in.has("si")) in.fail("si", "give temperature_C or si, not both");
   double si = 0.0;
   if (in.has("temperature_C")) {
@@ -253,6 +258,11 @@ PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
   } else {
     spec.T0 = P.sfcc.cc.Tf;
   }
+  return si;
+}
+
+// The initial solid-phase stress from one of p (+ q), stress (net) or p_star (+ q), stress_star.
+void read_initial_stress(const JsonReader& in, const CasmfModel& model, double si, PathSpec& spec) {
   const double Sr = model.saturation(si);
   const int nnet = int(in.has("p")) + int(in.has("stress"));
   const int nstar = int(in.has("p_star")) + int(in.has("stress_star"));
@@ -273,6 +283,10 @@ PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
   } else {
     spec.sig_star0 = read_vec6(in, "stress_star", "a solid-phase stress (Pa, tension +)");
   }
+}
+
+// p0 (or OCR), s0 and e0: given here or taken from the material's initial_state.
+void read_initial_variables(const JsonReader& in, PathSpec& spec) {
   const double pstar = mean_pressure(spec.sig_star0);
   const InitialStateDefaults& D = spec.material.initial;
   if (in.has("p0")) {
@@ -299,19 +313,44 @@ PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
     spec.e0 = *D.e0;
   else
     in.fail("e0", "missing here and in the material's initial_state");
+}
+
+// The `initial` object: temperature, stress and state variables, checked by building the state.
+void read_initial(const JsonReader& top, const std::string& file, PathSpec& spec) {
+  const CasmfModel model(spec.material.params);
+  if (!top.has("initial")) top.fail("initial", "missing (the initial stress and suction)");
+  const JsonReader in = top.object("initial");
+  in.only({"p", "q", "stress", "p_star", "stress_star", "temperature_C", "si", "p0", "s0", "e0",
+           "OCR"});
+  const double si = read_initial_temperature(in, model, spec);
+  read_initial_stress(in, model, si, spec);
+  read_initial_variables(in, spec);
   try {
     (void)model.initial_state(spec.sig_star0, spec.p0, std::max(spec.s0, si), spec.e0, si);
   } catch (const ParameterError& e) {
     throw InputError(file, "initial", e.what());
   }
+}
 
+}  // namespace
+
+PathSpec path_from_json(const nlohmann::json& j, const std::string& file) {
+  PathSpec spec;
+  spec.file = file;
+  const JsonReader top(j, file);
+  top.only({"material", "material_overrides", "initial", "stages", "name", "description",
+            "substep_tolerance"});
+  const double substep_tolerance = read_substep_tolerance(top, kDefaultSubstepTolerance);
+  spec.material = read_material(top, file, spec);
+  read_initial(top, file, spec);
   if (!top.has("stages")) top.fail("stages", "missing (an array of stages)");
   const auto& sj = j.at("stages");
   if (!sj.is_array() || sj.empty()) top.fail("stages", "expected a non-empty array of stages");
   for (size_t i = 0; i < sj.size(); ++i) {
     const std::string key = "stages[" + std::to_string(i) + "]";
     if (!sj[i].is_object()) throw InputError(file, key, "expected a stage object");
-    spec.stages.push_back(read_stage(JsonReader(sj[i], file, key), P, substep_tolerance));
+    spec.stages.push_back(
+        read_stage(JsonReader(sj[i], file, key), spec.material.params, substep_tolerance));
   }
   return spec;
 }
