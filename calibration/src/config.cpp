@@ -183,16 +183,11 @@ Config load_config(const std::string& file, bool read_data) {
   return config_from_json(read_json_file(file), file, read_data);
 }
 
-Config config_from_json(const nlohmann::json& j, const std::string& file, bool read_data) {
-  Config c;
-  c.file = file;
-  c.inputs.push_back(file);
-  const JsonReader top(j, file);
-  top.only({"name", "description", "material", "material_overrides", "parameters", "experiments",
-            "solver"});
-  c.name = top.string("name", "a name", fs::path(file).stem().string());
+namespace {
 
-  // material
+// The material (a file or an inline object) with its overrides, validated.
+void read_config_material(const JsonReader& top, const nlohmann::json& j, const std::string& file,
+                          Config& c) {
   if (!top.has("material")) top.fail("material", "missing (a material file path or an object)");
   const auto& mj = j.at("material");
   if (mj.is_string()) {
@@ -216,157 +211,192 @@ Config config_from_json(const nlohmann::json& j, const std::string& file, bool r
   } catch (const InputError& e) {
     throw InputError(file, "material", std::string("material does not validate: ") + e.what());
   }
+}
 
-  // parameters
+// The free parameter parameters[i]: a material key (or p0, s0, e0), bounds, scale and start.
+FreeParameter read_parameter(const nlohmann::json& pj, std::size_t i, const std::string& file,
+                             const Config& c) {
+  const JsonReader r(pj, file, "parameters[" + std::to_string(i) + "]");
+  if (!pj.is_object()) r.fail("", "expected an object {name, lower, upper}");
+  r.only({"name", "lower", "upper", "start", "scale"});
+  FreeParameter p;
+  p.name = r.string("name", "a parameter name (a material key or p0, s0, e0)");
+  for (const auto& q : c.parameters)
+    if (q.name == p.name) r.fail("name", "parameter '" + p.name + "' given twice");
+  p.initial_state = is_initial_state_key(p.name);
+  double fallback = std::nan("");
+  if (p.initial_state) {
+    const nlohmann::json* n = find_dotted(c.material, "initial_state." + p.name);
+    if (n && n->is_number()) fallback = n->get<double>();
+  } else {
+    try {
+      fallback = material_value(c.material, p.name, file);
+    } catch (const InputError& e) {
+      r.fail("name", "'" + p.name + "': " + std::string(e.what()).substr(file.size() + 2));
+    }
+  }
+  p.lower = r.number("lower", "the lower bound");
+  p.upper = r.number("upper", "the upper bound");
+  if (!(p.lower < p.upper))
+    r.fail("lower", "lower bound " + std::to_string(p.lower) + " is not below the upper bound " +
+                        std::to_string(p.upper));
+  const std::string scale = r.string("scale", "\"linear\" or \"log\"", "linear");
+  if (scale == "log")
+    p.log_scale = true;
+  else if (scale != "linear")
+    r.fail("scale", "expected \"linear\" or \"log\", got \"" + scale + "\"");
+  if (p.log_scale && !(p.lower > 0.0))
+    r.fail("lower", "a log-scaled parameter needs a positive lower bound");
+  if (r.has("start")) {
+    p.start = r.number("start", "the starting value");
+  } else {
+    if (!std::isfinite(fallback))
+      r.fail("start", "missing, and the material's initial_state has no " + p.name);
+    p.start = fallback;
+  }
+  if (!(p.start >= p.lower && p.start <= p.upper))
+    r.fail("start", "start " + std::to_string(p.start) + " is outside [" + std::to_string(p.lower) +
+                        ", " + std::to_string(p.upper) + "]");
+  return p;
+}
+
+// The optional `solver` object over the defaults of SolverOptions.
+void read_solver(const JsonReader& top, Config& c) {
+  if (!top.has("solver")) return;
+  const JsonReader s = top.object("solver");
+  s.only({"max_iterations", "multistart", "seed", "loss", "loss_scale", "fd_step", "central",
+          "threads", "increments", "substep_tolerance", "function_tolerance", "parameter_tolerance",
+          "gradient_tolerance"});
+  SolverOptions& o = c.solver;
+  o.max_iterations = s.integer("max_iterations", "an iteration limit", o.max_iterations);
+  o.multistart = s.integer("multistart", "a number of extra starts", o.multistart);
+  o.seed = static_cast<unsigned long long>(s.integer("seed", "a seed", 1));
+  o.loss = s.string("loss", "none, huber, cauchy or soft_l1", o.loss);
+  if (o.loss != "none" && o.loss != "huber" && o.loss != "cauchy" && o.loss != "soft_l1")
+    s.fail("loss", "expected none, huber, cauchy or soft_l1, got \"" + o.loss + "\"");
+  o.loss_scale = s.number("loss_scale", "the loss scale (normalised residual)", o.loss_scale);
+  o.fd_step = s.number("fd_step", "the relative finite-difference step", o.fd_step);
+  o.central = s.boolean("central", o.central);
+  o.threads = s.integer("threads", "a thread count", o.threads);
+  o.increments = s.integer("increments", "increments per stage", o.increments);
+  o.substep_tolerance = s.number("substep_tolerance", "the driver's sub-increment tolerance (-)",
+                                 o.substep_tolerance);
+  if (!(o.substep_tolerance >= 0.0 && o.substep_tolerance < 0.1))
+    s.fail("substep_tolerance", "expected 0 <= tolerance < 0.1 (0: one step per increment)");
+  o.function_tolerance = s.number("function_tolerance", "a tolerance", o.function_tolerance);
+  o.parameter_tolerance = s.number("parameter_tolerance", "a tolerance", o.parameter_tolerance);
+  o.gradient_tolerance = s.number("gradient_tolerance", "a tolerance", o.gradient_tolerance);
+  if (o.max_iterations < 0) s.fail("max_iterations", "expected >= 0");
+  if (o.multistart < 0) s.fail("multistart", "expected >= 0");
+  if (!(o.fd_step > 0.0 && o.fd_step < 0.1)) s.fail("fd_step", "expected in (0, 0.1)");
+  if (!(o.loss_scale > 0.0)) s.fail("loss_scale", "expected > 0");
+  if (o.threads < 0) s.fail("threads", "expected >= 0");
+  if (o.increments < 0) s.fail("increments", "expected >= 0");
+}
+
+// The experiment's columns and the weights of its q and ev residuals.
+void read_columns_and_weights(const JsonReader& r, Experiment& e) {
+  if (!r.has("columns"))
+    r.fail("columns", "missing: axial_strain, deviatoric_stress (and volumetric_strain)");
+  const JsonReader cols = r.object("columns");
+  cols.only({"axial_strain", "deviatoric_stress", "volumetric_strain"});
+  e.ea = read_column(cols, "axial_strain", true);
+  e.q = read_column(cols, "deviatoric_stress", true);
+  e.ev = read_column(cols, "volumetric_strain", false);
+  if (r.has("weights")) {
+    const JsonReader w = r.object("weights");
+    w.only({"q", "ev"});
+    e.weight_q = w.number("q", "the weight of the q residuals", 1.0);
+    e.weight_ev = w.number("ev", "the weight of the ev residuals", e.ev.present ? 1.0 : 0.0);
+    if (e.weight_q < 0.0) w.fail("q", "expected a weight >= 0");
+    if (e.weight_ev < 0.0) w.fail("ev", "expected a weight >= 0");
+    if (e.weight_ev > 0.0 && !e.ev.present)
+      w.fail("ev", "an ev weight needs columns.volumetric_strain");
+  }
+  if (!e.ev.present) e.weight_ev = 0.0;
+}
+
+// The experiment's initial state and stages (the test history), through the driver's own
+// validation with the free initial-state parameters at their starts.
+void read_history(const JsonReader& r, const nlohmann::json& ej, const std::string& file,
+                  const std::string& pre, const Config& c, Experiment& e) {
+  if (!r.has("initial")) r.fail("initial", "missing (the driver's initial state)");
+  if (!r.has("stages")) r.fail("stages", "missing (the test history as driver stages)");
+  e.initial = ej.at("initial");
+  e.stages = ej.at("stages");
+  if (!e.stages.is_array() || e.stages.empty()) r.fail("stages", "expected a non-empty array");
+  e.shearing_stage =
+      r.integer("shearing_stage", "a 0-based stage index", static_cast<int>(e.stages.size()) - 1);
+  if (e.shearing_stage < 0 || e.shearing_stage >= static_cast<int>(e.stages.size()))
+    r.fail("shearing_stage", "expected an index into stages");
+  for (const auto& p : c.parameters) {
+    if (!p.initial_state || !e.initial.is_object()) continue;
+    if (e.initial.contains(p.name) || (p.name == "p0" && e.initial.contains("OCR")))
+      r.fail("initial." + p.name, "the free parameter " + p.name +
+                                      " must come from the material's initial_state, not be "
+                                      "set in the experiment");
+  }
+  // the stages and initial state through the driver's own validation
+  nlohmann::json path = {{"material", c.material}, {"initial", e.initial}, {"stages", e.stages}};
+  for (const auto& p : c.parameters)
+    if (p.initial_state) path["material"]["initial_state"][p.name] = p.start;
+  try {
+    (void)driver::path_from_json(path, file + " " + pre);
+  } catch (const InputError& err) {
+    throw InputError(file, pre, std::string("test history does not validate: ") + err.what());
+  }
+}
+
+// The experiment experiments[i]: name, data file, role, columns, weights and test history.
+Experiment read_experiment(const nlohmann::json& ej, std::size_t i, const std::string& file,
+                           const Config& c) {
+  const std::string pre = "experiments[" + std::to_string(i) + "]";
+  const JsonReader r(ej, file, pre);
+  if (!ej.is_object()) r.fail("", "expected an object");
+  r.only({"name", "data", "role", "columns", "weights", "initial", "stages", "shearing_stage",
+          "description"});
+  Experiment e;
+  e.name = r.string("name", "a name", "experiment " + std::to_string(i + 1));
+  for (const auto& o : c.experiments)
+    if (o.name == e.name) r.fail("name", "experiment name '" + e.name + "' given twice");
+  e.data_file = resolve(file, r.string("data", "a CSV file of measured points"));
+  const std::string role = r.string("role", "\"fit\" or \"predict\"");
+  if (role == "fit")
+    e.fit = true;
+  else if (role == "predict")
+    e.fit = false;
+  else
+    r.fail("role", "expected \"fit\" or \"predict\", got \"" + role + "\"");
+  read_columns_and_weights(r, e);
+  read_history(r, ej, file, pre, c, e);
+  return e;
+}
+
+}  // namespace
+
+Config config_from_json(const nlohmann::json& j, const std::string& file, bool read_data) {
+  Config c;
+  c.file = file;
+  c.inputs.push_back(file);
+  const JsonReader top(j, file);
+  top.only({"name", "description", "material", "material_overrides", "parameters", "experiments",
+            "solver"});
+  c.name = top.string("name", "a name", fs::path(file).stem().string());
+  read_config_material(top, j, file, c);
   if (!top.has("parameters")) top.fail("parameters", "missing (an array of free parameters)");
   const auto& pj = j.at("parameters");
   if (!pj.is_array() || pj.empty())
     top.fail("parameters", "expected a non-empty array of {name, lower, upper}");
-  for (std::size_t i = 0; i < pj.size(); ++i) {
-    const JsonReader r(pj[i], file, "parameters[" + std::to_string(i) + "]");
-    if (!pj[i].is_object()) r.fail("", "expected an object {name, lower, upper}");
-    r.only({"name", "lower", "upper", "start", "scale"});
-    FreeParameter p;
-    p.name = r.string("name", "a parameter name (a material key or p0, s0, e0)");
-    for (const auto& q : c.parameters)
-      if (q.name == p.name) r.fail("name", "parameter '" + p.name + "' given twice");
-    p.initial_state = is_initial_state_key(p.name);
-    double fallback = std::nan("");
-    if (p.initial_state) {
-      const nlohmann::json* n = find_dotted(c.material, "initial_state." + p.name);
-      if (n && n->is_number()) fallback = n->get<double>();
-    } else {
-      try {
-        fallback = material_value(c.material, p.name, file);
-      } catch (const InputError& e) {
-        r.fail("name", "'" + p.name + "': " + std::string(e.what()).substr(file.size() + 2));
-      }
-    }
-    p.lower = r.number("lower", "the lower bound");
-    p.upper = r.number("upper", "the upper bound");
-    if (!(p.lower < p.upper))
-      r.fail("lower", "lower bound " + std::to_string(p.lower) + " is not below the upper bound " +
-                          std::to_string(p.upper));
-    const std::string scale = r.string("scale", "\"linear\" or \"log\"", "linear");
-    if (scale == "log")
-      p.log_scale = true;
-    else if (scale != "linear")
-      r.fail("scale", "expected \"linear\" or \"log\", got \"" + scale + "\"");
-    if (p.log_scale && !(p.lower > 0.0))
-      r.fail("lower", "a log-scaled parameter needs a positive lower bound");
-    if (r.has("start")) {
-      p.start = r.number("start", "the starting value");
-    } else {
-      if (!std::isfinite(fallback))
-        r.fail("start", "missing, and the material's initial_state has no " + p.name);
-      p.start = fallback;
-    }
-    if (!(p.start >= p.lower && p.start <= p.upper))
-      r.fail("start", "start " + std::to_string(p.start) + " is outside [" +
-                          std::to_string(p.lower) + ", " + std::to_string(p.upper) + "]");
-    c.parameters.push_back(p);
-  }
-
-  // solver
-  if (top.has("solver")) {
-    const JsonReader s = top.object("solver");
-    s.only({"max_iterations", "multistart", "seed", "loss", "loss_scale", "fd_step", "central",
-            "threads", "increments", "substep_tolerance", "function_tolerance",
-            "parameter_tolerance", "gradient_tolerance"});
-    SolverOptions& o = c.solver;
-    o.max_iterations = s.integer("max_iterations", "an iteration limit", o.max_iterations);
-    o.multistart = s.integer("multistart", "a number of extra starts", o.multistart);
-    o.seed = static_cast<unsigned long long>(s.integer("seed", "a seed", 1));
-    o.loss = s.string("loss", "none, huber, cauchy or soft_l1", o.loss);
-    if (o.loss != "none" && o.loss != "huber" && o.loss != "cauchy" && o.loss != "soft_l1")
-      s.fail("loss", "expected none, huber, cauchy or soft_l1, got \"" + o.loss + "\"");
-    o.loss_scale = s.number("loss_scale", "the loss scale (normalised residual)", o.loss_scale);
-    o.fd_step = s.number("fd_step", "the relative finite-difference step", o.fd_step);
-    o.central = s.boolean("central", o.central);
-    o.threads = s.integer("threads", "a thread count", o.threads);
-    o.increments = s.integer("increments", "increments per stage", o.increments);
-    o.substep_tolerance = s.number("substep_tolerance", "the driver's sub-increment tolerance (-)",
-                                   o.substep_tolerance);
-    if (!(o.substep_tolerance >= 0.0 && o.substep_tolerance < 0.1))
-      s.fail("substep_tolerance", "expected 0 <= tolerance < 0.1 (0: one step per increment)");
-    o.function_tolerance = s.number("function_tolerance", "a tolerance", o.function_tolerance);
-    o.parameter_tolerance = s.number("parameter_tolerance", "a tolerance", o.parameter_tolerance);
-    o.gradient_tolerance = s.number("gradient_tolerance", "a tolerance", o.gradient_tolerance);
-    if (o.max_iterations < 0) s.fail("max_iterations", "expected >= 0");
-    if (o.multistart < 0) s.fail("multistart", "expected >= 0");
-    if (!(o.fd_step > 0.0 && o.fd_step < 0.1)) s.fail("fd_step", "expected in (0, 0.1)");
-    if (!(o.loss_scale > 0.0)) s.fail("loss_scale", "expected > 0");
-    if (o.threads < 0) s.fail("threads", "expected >= 0");
-    if (o.increments < 0) s.fail("increments", "expected >= 0");
-  }
-
-  // experiments
+  for (std::size_t i = 0; i < pj.size(); ++i)
+    c.parameters.push_back(read_parameter(pj[i], i, file, c));
+  read_solver(top, c);
   if (!top.has("experiments")) top.fail("experiments", "missing (an array of experiments)");
   const auto& ej = j.at("experiments");
   if (!ej.is_array() || ej.empty()) top.fail("experiments", "expected a non-empty array");
   bool any_fit = false;
   for (std::size_t i = 0; i < ej.size(); ++i) {
-    const std::string pre = "experiments[" + std::to_string(i) + "]";
-    const JsonReader r(ej[i], file, pre);
-    if (!ej[i].is_object()) r.fail("", "expected an object");
-    r.only({"name", "data", "role", "columns", "weights", "initial", "stages", "shearing_stage",
-            "description"});
-    Experiment e;
-    e.name = r.string("name", "a name", "experiment " + std::to_string(i + 1));
-    for (const auto& o : c.experiments)
-      if (o.name == e.name) r.fail("name", "experiment name '" + e.name + "' given twice");
-    e.data_file = resolve(file, r.string("data", "a CSV file of measured points"));
-    const std::string role = r.string("role", "\"fit\" or \"predict\"");
-    if (role == "fit")
-      e.fit = true;
-    else if (role == "predict")
-      e.fit = false;
-    else
-      r.fail("role", "expected \"fit\" or \"predict\", got \"" + role + "\"");
+    Experiment e = read_experiment(ej[i], i, file, c);
     any_fit = any_fit || e.fit;
-    if (!r.has("columns"))
-      r.fail("columns", "missing: axial_strain, deviatoric_stress (and volumetric_strain)");
-    const JsonReader cols = r.object("columns");
-    cols.only({"axial_strain", "deviatoric_stress", "volumetric_strain"});
-    e.ea = read_column(cols, "axial_strain", true);
-    e.q = read_column(cols, "deviatoric_stress", true);
-    e.ev = read_column(cols, "volumetric_strain", false);
-    if (r.has("weights")) {
-      const JsonReader w = r.object("weights");
-      w.only({"q", "ev"});
-      e.weight_q = w.number("q", "the weight of the q residuals", 1.0);
-      e.weight_ev = w.number("ev", "the weight of the ev residuals", e.ev.present ? 1.0 : 0.0);
-      if (e.weight_q < 0.0) w.fail("q", "expected a weight >= 0");
-      if (e.weight_ev < 0.0) w.fail("ev", "expected a weight >= 0");
-      if (e.weight_ev > 0.0 && !e.ev.present)
-        w.fail("ev", "an ev weight needs columns.volumetric_strain");
-    }
-    if (!e.ev.present) e.weight_ev = 0.0;
-    if (!r.has("initial")) r.fail("initial", "missing (the driver's initial state)");
-    if (!r.has("stages")) r.fail("stages", "missing (the test history as driver stages)");
-    e.initial = ej[i].at("initial");
-    e.stages = ej[i].at("stages");
-    if (!e.stages.is_array() || e.stages.empty()) r.fail("stages", "expected a non-empty array");
-    e.shearing_stage =
-        r.integer("shearing_stage", "a 0-based stage index", static_cast<int>(e.stages.size()) - 1);
-    if (e.shearing_stage < 0 || e.shearing_stage >= static_cast<int>(e.stages.size()))
-      r.fail("shearing_stage", "expected an index into stages");
-    for (const auto& p : c.parameters) {
-      if (!p.initial_state || !e.initial.is_object()) continue;
-      if (e.initial.contains(p.name) || (p.name == "p0" && e.initial.contains("OCR")))
-        r.fail("initial." + p.name, "the free parameter " + p.name +
-                                        " must come from the material's initial_state, not be "
-                                        "set in the experiment");
-    }
-    // the stages and initial state through the driver's own validation
-    nlohmann::json path = {{"material", c.material}, {"initial", e.initial}, {"stages", e.stages}};
-    for (const auto& p : c.parameters)
-      if (p.initial_state) path["material"]["initial_state"][p.name] = p.start;
-    try {
-      (void)driver::path_from_json(path, file + " " + pre);
-    } catch (const InputError& err) {
-      throw InputError(file, pre, std::string("test history does not validate: ") + err.what());
-    }
     if (read_data) {
       read_experiment_data(e, file);
       c.inputs.push_back(e.data_file);

@@ -103,17 +103,12 @@ std::vector<std::string> make_synthetic(const Model& m, const std::string& dir, 
   return written;
 }
 
-nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::string& dir,
-                             const std::vector<std::string>& argv, bool plots) {
-  const Config& c = m.config();
-  make_output_dir(dir);
-  Provenance prov("calibrate", argv);
-  for (const auto& in : c.inputs) prov.add_input(in, dir);
-  prov.set_seed("multistart", c.solver.seed);
-  prov.set_threads(m.threads());
-  const int n = m.size();
+namespace {
 
-  // calibrated material and path
+// calibrated.json (the material at the optimum) and calibrated_path.json (the first fitted
+// experiment with it, at the fit's integration settings).
+void write_calibrated(const Model& m, const FitResult& f, const std::string& dir) {
+  const Config& c = m.config();
   Material mat = material_from_json(m.material_json(f.x), c.file + " (calibrated)");
   nlohmann::json mj = material_to_json(mat);
   mj["name"] = "calibrated by casmf calibrate from " + c.file;
@@ -141,8 +136,18 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
                         {"substep_tolerance", c.solver.substep_tolerance}};
     write_file_atomic((fs::path(dir) / "calibrated_path.json").string(), p.dump(2) + "\n");
   }
+}
 
-  // model at the optimum for every experiment
+// The model at the optimum for every experiment: fit.csv and model_curves.csv; the report's
+// table of errors (markdown) and the summary's experiments.
+struct ExperimentErrors {
+  std::string table;
+  nlohmann::json json = nlohmann::json::array();
+};
+ExperimentErrors write_experiment_tables(const Model& m, const FitResult& f,
+                                         const std::string& dir) {
+  const Config& c = m.config();
+  ExperimentErrors out;
   std::vector<Simulation> sims(c.experiments.size());
   parallel_for(static_cast<int>(sims.size()), m.threads(),
                [&](int k) { sims[k] = m.simulate(f.x, k); });
@@ -150,7 +155,6 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
   fitcsv << "experiment,role,point,ea,q_measured,q_model,q_residual,ev_measured,ev_model,"
             "ev_residual\n";
   curves << "experiment,role,ea,q,ev\n";
-  nlohmann::json exps = nlohmann::json::array();
   std::ostringstream rm;
   rm << "| experiment | role | points | RMSE q (kPa) | RMSE q / max q | RMSE ev (%) | RMSE ev / "
         "max ev | model |\n|---|---|---|---|---|---|---|---|\n";
@@ -174,30 +178,26 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
        << (e.ev.present ? fmt("%.4g", r.ev * 100) : "-") << " | "
        << (e.ev.present ? fmt("%.4f", r.ev_rel) : "-") << " | "
        << (s.ok ? "ok" : "failed: " + s.message) << " |\n";
-    exps.push_back({{"name", e.name},
-                    {"role", role},
-                    {"points", e.m_ea.size()},
-                    {"data", e.data_file},
-                    {"model_ok", s.ok},
-                    {"message", s.message},
-                    {"rmse_q_Pa", r.q},
-                    {"rmse_q_rel", r.q_rel},
-                    {"rmse_ev", r.ev},
-                    {"rmse_ev_rel", r.ev_rel}});
+    out.json.push_back({{"name", e.name},
+                        {"role", role},
+                        {"points", e.m_ea.size()},
+                        {"data", e.data_file},
+                        {"model_ok", s.ok},
+                        {"message", s.message},
+                        {"rmse_q_Pa", r.q},
+                        {"rmse_q_rel", r.q_rel},
+                        {"rmse_ev", r.ev},
+                        {"rmse_ev_rel", r.ev_rel}});
   }
   write_file_atomic((fs::path(dir) / "fit.csv").string(), fitcsv.str());
   write_file_atomic((fs::path(dir) / "model_curves.csv").string(), curves.str());
 
-  // report
-  std::ostringstream md;
-  md << "# Calibration: " << c.name << "\n\n";
-  md << "Config `" << c.file << "`, starting material `"
-     << (c.material_file.empty() ? "(inline)" : c.material_file) << "`. Residuals: measured "
-     << "minus model at the measured axial strains of the shearing stage, divided by the "
-        "largest measured |q| (|ev|) of the experiment and by sqrt(points).\n\n";
-  md << "## Parameters\n\n| parameter | scale | lower | upper | start | fitted | standard error | "
-        "SE / value | material file value | fitted / file - 1 |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
+  out.table = rm.str();
+  return out;
+}
+
+// The report's table of parameters (start, fitted, standard error, file value); the summary's.
+nlohmann::json report_parameters(const Config& c, const FitResult& f, int n, std::ostream& md) {
   nlohmann::json pars = nlohmann::json::array();
   for (int i = 0; i < n; ++i) {
     const FreeParameter& p = c.parameters[i];
@@ -219,6 +219,11 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
                     {"relative_standard_error", rel},
                     {"material_file_value", truth}});
   }
+  return pars;
+}
+
+// The report's standard errors note and correlation matrix; the summary's matrix.
+nlohmann::json report_correlation(const Config& c, const FitResult& f, int n, std::ostream& md) {
   md << "\nStandard errors: sqrt of the diagonal of s^2 (J^T J)^-1 at the optimum, J the "
         "finite-difference Jacobian of the normalised residuals, s^2 = sum r^2 / (m - n) = "
      << fmt("%.4g", f.sigma2)
@@ -239,7 +244,14 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
     corr.push_back(row);
     md << "\n";
   }
-  md << "\n## Fit and prediction errors\n\n" << rm.str();
+  return corr;
+}
+
+// The report's errors table and solver paragraph.
+void report_solver(const Model& m, const FitResult& f, const std::string& errors,
+                   std::ostream& md) {
+  const Config& c = m.config();
+  md << "\n## Fit and prediction errors\n\n" << errors;
   md << "\n## Solver\n\nCeres Solver (Levenberg-Marquardt, bounds, loss `" << c.solver.loss
      << "`), " << f.starts << " start(s) (best: " << f.best_start + 1 << "), " << f.iterations
      << " iterations, " << f.evaluations << " residual evaluations, " << f.simulations
@@ -252,6 +264,34 @@ nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::stri
   }
   md << "\nFigures: `fit_q_ea.png`, `fit_ev_ea.png` (markers: measured; lines: model; filled: "
         "fitted, open: predicted).\n";
+}
+
+}  // namespace
+
+nlohmann::json write_outputs(const Model& m, const FitResult& f, const std::string& dir,
+                             const std::vector<std::string>& argv, bool plots) {
+  const Config& c = m.config();
+  make_output_dir(dir);
+  Provenance prov("calibrate", argv);
+  for (const auto& in : c.inputs) prov.add_input(in, dir);
+  prov.set_seed("multistart", c.solver.seed);
+  prov.set_threads(m.threads());
+  const int n = m.size();
+  write_calibrated(m, f, dir);
+  const ExperimentErrors errs = write_experiment_tables(m, f, dir);
+  const nlohmann::json& exps = errs.json;
+  std::ostringstream md;
+  md << "# Calibration: " << c.name << "\n\n";
+  md << "Config `" << c.file << "`, starting material `"
+     << (c.material_file.empty() ? "(inline)" : c.material_file) << "`. Residuals: measured "
+     << "minus model at the measured axial strains of the shearing stage, divided by the "
+        "largest measured |q| (|ev|) of the experiment and by sqrt(points).\n\n";
+  md << "## Parameters\n\n| parameter | scale | lower | upper | start | fitted | standard error | "
+        "SE / value | material file value | fitted / file - 1 |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  const nlohmann::json pars = report_parameters(c, f, n, md);
+  const nlohmann::json corr = report_correlation(c, f, n, md);
+  report_solver(m, f, errs.table, md);
   write_file_atomic((fs::path(dir) / "report.md").string(), md.str());
 
   nlohmann::json sum = {{"command", "calibrate"},

@@ -61,6 +61,46 @@ ThermalProperties thermal_from_json(const JsonReader& t, double rho_i) {
   return th;
 }
 
+namespace {
+
+// The `hydraulic` object: the permeability law and the water storage n/Kl.
+void hydraulic_from_json(const JsonReader& h, const CasmfParams& P, Material& m) {
+  h.only({"k0", "e0_k", "Ck", "gl", "Srmin", "Srmax", "n_over_Kl", "m"});
+  Permeability k;
+  k.k0 = h.positive("k0", "the saturated hydraulic conductivity (m/s)");
+  k.e0_k = h.positive("e0_k", "the reference void ratio of k0 (-)");
+  k.Ck = h.positive("Ck", "the void-ratio coefficient Ck (-)");
+  k.gl = h.number("gl", "the pore-connectivity exponent (-)", 0.5);
+  k.Srmin = h.number("Srmin", "the residual saturation of Se (-)", 0.0);
+  k.Srmax = h.number("Srmax", "the maximum saturation of Se (-)", 1.0);
+  const double mdef = P.sfcc.type == SfccType::van_genuchten ? P.sfcc.gc : 0.5;
+  k.m = h.number("m", "the relative-permeability exponent (-)", mdef);
+  if (!(k.Srmax > k.Srmin)) h.fail("Srmax", "expected Srmax > Srmin (-)");
+  if (!(k.m > 0.0 && k.m <= 1.0)) h.fail("m", "expected an exponent in (0, 1] (-)");
+  m.n_over_Kl = h.number("n_over_Kl", "the water storage n/Kl (1/Pa)", 0.0);
+  if (m.n_over_Kl < 0.0) h.fail("n_over_Kl", "expected a non-negative storage (1/Pa)");
+  m.permeability = k;
+}
+
+// The `initial_state` object: defaults of p0, s0, e0 or OCR for the paths that use the material.
+InitialStateDefaults initial_state_from_json(const JsonReader& s) {
+  InitialStateDefaults d;
+  s.only({"p0", "s0", "e0", "OCR"});
+  if (s.has("p0")) d.p0 = s.positive("p0", "the initial p0* (Pa)");
+  if (s.has("s0")) {
+    d.s0 = s.number("s0", "the initial SI threshold s0 (Pa)");
+    if (*d.s0 < 0.0) s.fail("s0", "expected s0 >= 0 (Pa)");
+  }
+  if (s.has("e0")) d.e0 = s.positive("e0", "the initial void ratio (-)");
+  if (s.has("OCR")) {
+    d.OCR = s.number("OCR", "the over-consolidation ratio p0*/p* (-)");
+    if (*d.OCR < 1.0) s.fail("OCR", "expected OCR >= 1 (-)");
+  }
+  return d;
+}
+
+}  // namespace
+
 Material material_from_json(const nlohmann::json& j, const std::string& file) {
   const JsonReader r(j, file);
   Material m;
@@ -120,38 +160,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& file) {
   }
   if (r.has("thermal")) m.thermal = thermal_from_json(r.object("thermal"), cc.rho_i);
 
-  if (r.has("hydraulic")) {
-    const JsonReader h = r.object("hydraulic");
-    h.only({"k0", "e0_k", "Ck", "gl", "Srmin", "Srmax", "n_over_Kl", "m"});
-    Permeability k;
-    k.k0 = h.positive("k0", "the saturated hydraulic conductivity (m/s)");
-    k.e0_k = h.positive("e0_k", "the reference void ratio of k0 (-)");
-    k.Ck = h.positive("Ck", "the void-ratio coefficient Ck (-)");
-    k.gl = h.number("gl", "the pore-connectivity exponent (-)", 0.5);
-    k.Srmin = h.number("Srmin", "the residual saturation of Se (-)", 0.0);
-    k.Srmax = h.number("Srmax", "the maximum saturation of Se (-)", 1.0);
-    const double mdef = P.sfcc.type == SfccType::van_genuchten ? P.sfcc.gc : 0.5;
-    k.m = h.number("m", "the relative-permeability exponent (-)", mdef);
-    if (!(k.Srmax > k.Srmin)) h.fail("Srmax", "expected Srmax > Srmin (-)");
-    if (!(k.m > 0.0 && k.m <= 1.0)) h.fail("m", "expected an exponent in (0, 1] (-)");
-    m.n_over_Kl = h.number("n_over_Kl", "the water storage n/Kl (1/Pa)", 0.0);
-    if (m.n_over_Kl < 0.0) h.fail("n_over_Kl", "expected a non-negative storage (1/Pa)");
-    m.permeability = k;
-  }
-  if (r.has("initial_state")) {
-    const JsonReader s = r.object("initial_state");
-    s.only({"p0", "s0", "e0", "OCR"});
-    if (s.has("p0")) m.initial.p0 = s.positive("p0", "the initial p0* (Pa)");
-    if (s.has("s0")) {
-      m.initial.s0 = s.number("s0", "the initial SI threshold s0 (Pa)");
-      if (*m.initial.s0 < 0.0) s.fail("s0", "expected s0 >= 0 (Pa)");
-    }
-    if (s.has("e0")) m.initial.e0 = s.positive("e0", "the initial void ratio (-)");
-    if (s.has("OCR")) {
-      m.initial.OCR = s.number("OCR", "the over-consolidation ratio p0*/p* (-)");
-      if (*m.initial.OCR < 1.0) s.fail("OCR", "expected OCR >= 1 (-)");
-    }
-  }
+  if (r.has("hydraulic")) hydraulic_from_json(r.object("hydraulic"), P, m);
+  if (r.has("initial_state")) m.initial = initial_state_from_json(r.object("initial_state"));
   return m;
 }
 
