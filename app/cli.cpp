@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include <omp.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -31,6 +33,37 @@ Args parse(const std::vector<std::string>& argv, const std::set<std::string>& wi
     }
   }
   return a;
+}
+
+double Args::number(const std::string& k, double fallback) const {
+  const auto it = options.find(k);
+  if (it == options.end()) return fallback;
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(it->second, &used);
+    if (used == it->second.size()) return d;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("--" + k + " expects a number, got '" + it->second + "'");
+}
+
+long Args::integer(const std::string& k, long fallback) const {
+  const auto it = options.find(k);
+  if (it == options.end()) return fallback;
+  try {
+    std::size_t used = 0;
+    const long n = std::stol(it->second, &used);
+    if (used == it->second.size()) return n;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("--" + k + " expects an integer, got '" + it->second + "'");
+}
+
+void apply_threads(const Args& a) {
+  if (!a.options.count("threads")) return;
+  const long n = a.integer("threads", 0);
+  if (n < 1) throw UsageError("--threads: expected a positive integer");
+  omp_set_num_threads(int(n));
 }
 
 std::string default_out(const std::string& command, const std::string& input) {

@@ -28,10 +28,16 @@ struct Args {
     auto it = options.find(k);
     return it == options.end() ? fallback : it->second;
   }
+  // --k as a number or an integer (the whole value; `fallback` when absent); UsageError naming
+  // the option otherwise.
+  double number(const std::string& k, double fallback) const;
+  long integer(const std::string& k, long fallback) const;
 };
 // Throws UsageError for unknown options, naming them.
 Args parse(const std::vector<std::string>& argv, const std::set<std::string>& with_value,
            const std::set<std::string>& flags);
+// --threads N (when given): the OpenMP threads of the run; UsageError unless N >= 1.
+void apply_threads(const Args& a);
 // The default output folder out/<command>/<input name without extension>.
 std::string default_out(const std::string& command, const std::string& input);
 

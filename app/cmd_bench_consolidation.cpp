@@ -12,10 +12,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "casmf/io/json_reader.hpp"
 #include "casmf/io/output.hpp"
 #include "casmf/io/plot.hpp"
 #include "casmf/sph/scene_json.hpp"
@@ -55,12 +55,6 @@ std::vector<Variant> variants() {
       {"thermo_implicit_N10_S4", "thermoelastic_consolidation_implicit", 0, 4.0, 0.5 * kCv, 10}};
 }
 
-json read_json(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  return json::parse(f, nullptr, true, true);
-}
-
 struct Row : CoupledSplit {
   std::string variant;
   double dx = 0.0;
@@ -73,7 +67,7 @@ struct Row : CoupledSplit {
 
 Row run_one(const Variant& v, double dx) {
   const std::string file = data_dir() + "/scenes/" + v.scene + ".json";
-  json j = sph::consolidation_column(read_json(file), dx, {0.1, 0.5, 1.0}, v.cv);
+  json j = sph::consolidation_column(read_json_file(file), dx, {0.1, 0.5, 1.0}, v.cv);
   if (v.sweeps > 0) j["hydraulic"]["sweeps"] = v.sweeps;
   j["coupling"]["time_scaling_max"] = v.scaling;
   j["coupling"]["mechanical_steps"] = v.n_m;

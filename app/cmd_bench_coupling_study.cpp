@@ -58,7 +58,7 @@ int bench_coupling_study(const std::vector<std::string>& argv) {
     j["coupling"]["dt_h_max_s"] = vs[k].dt_h_max;
     j["coupling"]["mechanical_steps"] = vs[k].n_m;
     sph::SceneOverrides o;
-    if (a.options.count("end")) o.end_s = std::stod(a.options.at("end"));
+    if (a.options.count("end")) o.end_s = a.number("end", 0.0);
     auto m = sph::build_model(sph::scene_from_json(j, file, o));
     sph::RunOptions ro;
     ro.progress = true;

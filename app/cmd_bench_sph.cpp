@@ -23,13 +23,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-void set_threads(const Args& a) {
-  if (!a.options.count("threads")) return;
-  const int n = std::stoi(a.options.at("threads"));
-  if (n < 1) throw UsageError("--threads: expected a positive integer");
-  omp_set_num_threads(n);
-}
-
 // Bytes per real particle held by the particle arrays, neighbour list, pair geometry and the
 // heat kernel's work arrays.
 double memory_per_particle(const sph::Model& m) {
@@ -169,9 +162,9 @@ void heat_kernel_rates(const std::string& out, double secs) {
 
 int bench_sph(const std::vector<std::string>& argv) {
   const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
-  set_threads(a);
+  apply_threads(a);
   const std::string out = a.option("out", "out/bench/sph");
-  const double secs = std::stod(a.option("seconds", "1.0"));
+  const double secs = a.number("seconds", 1.0);
   make_output_dir(out);
   const std::vector<WPRow> rows = work_precision(a.flag("quick"), a.flag("full"));
   const std::string path = (std::filesystem::path(out) / "work_precision.csv").string();
@@ -213,7 +206,7 @@ int bench_sph_mechanics(const std::vector<std::string>& argv) {
         sc.j.at("mechanical")["neighbour_skin_over_dx"] = skin;
         auto m = sph::build_model(sph::scene_from_json(sc.j, sc.file, {}));
         sph::Mechanics mech(*m);
-        const long steps = std::stol(a.option("steps", n > 100 ? "10" : "40"));
+        const long steps = a.integer("steps", n > 100 ? 10 : 40);
         const double dt = mech.stable_dt();
         mech.step(dt);  // warm-up
         const sph::MechTimers t0 = mech.timers();

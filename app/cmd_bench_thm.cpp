@@ -109,9 +109,7 @@ int bench_thm(const std::vector<std::string>& argv) {
   std::vector<Rate> rows;
   for (int n : sizes)
     for (int t : {1, 2}) {
-      const long steps = a.options.count("steps") ? std::stol(a.options.at("steps"))
-                         : n > 100                ? 30
-                                                  : 200;
+      const long steps = a.integer("steps", n > 100 ? 30 : 200);
       rows.push_back(measure(sc, n, t, steps));
       const Rate& w = rows.back();
       std::printf(

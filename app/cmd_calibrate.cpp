@@ -19,19 +19,6 @@ using calibration::Config;
 using calibration::FitResult;
 using calibration::Model;
 
-double number_option(const Args& a, const std::string& k, double fallback) {
-  const std::string v = a.option(k, "");
-  if (v.empty()) return fallback;
-  try {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument(v);
-    return d;
-  } catch (const std::exception&) {
-    throw UsageError("--" + k + " expects a number, got '" + v + "'");
-  }
-}
-
 int run(const std::vector<std::string>& argv) {
   const Args a =
       parse(argv, {"out", "noise", "seed", "points"}, {"no-plots", "quiet", "make-synthetic"});
@@ -41,9 +28,9 @@ int run(const std::vector<std::string>& argv) {
     const Config c = calibration::load_config(file, false);
     const std::string out =
         a.option("out", fs::path(c.experiments.front().data_file).parent_path().string());
-    const double noise = number_option(a, "noise", 0.02);
-    const auto seed = static_cast<unsigned long long>(number_option(a, "seed", 20160101));
-    const int points = static_cast<int>(number_option(a, "points", 40));
+    const double noise = a.number("noise", 0.02);
+    const auto seed = static_cast<unsigned long long>(a.integer("seed", 20160101));
+    const int points = static_cast<int>(a.integer("points", 40));
     if (noise < 0 || points < 2) throw UsageError("--noise >= 0 and --points >= 2 expected");
     const Model m(c);
     for (const auto& f : calibration::make_synthetic(m, out, noise, seed, points))

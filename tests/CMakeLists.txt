@@ -29,7 +29,7 @@ gtest_discover_tests(test_app DISCOVERY_TIMEOUT 120 TEST_PREFIX "app.")
 add_executable(test_bench_scenes app/test_bench_scenes.cpp ${CMAKE_SOURCE_DIR}/app/bench_scene.cpp
                                  ${CMAKE_SOURCE_DIR}/app/cli.cpp)
 target_include_directories(test_bench_scenes PRIVATE ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(test_bench_scenes PRIVATE GTest::gtest_main casmf_sph casmf_json)
+target_link_libraries(test_bench_scenes PRIVATE GTest::gtest_main casmf_sph casmf_json OpenMP::OpenMP_CXX)
 target_compile_definitions(test_bench_scenes PRIVATE CASMF_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 set_target_properties(test_bench_scenes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(test_bench_scenes DISCOVERY_TIMEOUT 120 TEST_PREFIX "app.")
@@ -71,6 +71,13 @@ add_test(NAME cli.unknown_command_exit_code
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 add_test(NAME cli.unknown_option_exit_code
          COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:casmf_cli> "-DARGS=reproduce;--bogus"
+                 -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+# A number option that is not a number is a usage error (exit 2), not a failed run.
+add_test(NAME cli.bad_number_exit_code
+         COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:casmf_cli> "-DARGS=bench;sph;--seconds;1.0x"
+                 -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+add_test(NAME cli.bad_integer_exit_code
+         COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:casmf_cli> "-DARGS=bench;thm;--steps;ten"
                  -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 
 # An out-of-tree consumer built against the installed library (find_package(casmf)).

@@ -167,6 +167,15 @@ Increment Runner::begin_increment(const StageControl& c, int inc) const {
   return x;
 }
 
+// attempt() from `from` to t, counted in the run's attempts and the increment's iterations.
+bool Runner::counted_attempt(PathResult& res, const StageControl& c, Increment& x,
+                             const Point& from, double t, Attempt& a) const {
+  a = attempt(c.pl, *c.st, from, t);
+  ++res.step_attempts;
+  x.iters += a.iters;
+  return a.ok;
+}
+
 // The sub-increments of one increment, up to its end t_b or until they cannot meet the controls.
 void Runner::run_increment(PathResult& res, StageControl& c, Increment& x) {
   while (c.t < x.t_b) {
@@ -176,10 +185,8 @@ void Runner::run_increment(PathResult& res, StageControl& c, Increment& x) {
     const bool last = m <= 1.0;
     const double tt = last ? x.t_b : c.t + left / m;
     const double used = tt - c.t;
-    Attempt a = attempt(c.pl, *c.st, cur_, tt);
-    ++res.step_attempts;
-    x.iters += a.iters;
-    bool ok = a.ok;
+    Attempt a;
+    bool ok = counted_attempt(res, c, x, cur_, tt, a);
     Point next;
     double err = 0.0;
     if (ok) {
@@ -209,19 +216,14 @@ void Runner::run_increment(PathResult& res, StageControl& c, Increment& x) {
 Runner::Halves Runner::check_by_halves(PathResult& res, StageControl& c, Increment& x, double tt,
                                        double used, Attempt& a, Point& next, double& err) {
   const double tm = c.t + 0.5 * used;
-  Attempt b1 = attempt(c.pl, *c.st, cur_, tm);
-  ++res.step_attempts;
-  x.iters += b1.iters;
-  if (!b1.ok) {
+  Attempt b1, b2;
+  if (!counted_attempt(res, c, x, cur_, tm, b1)) {
     a.why = b1.why;
     return Halves::failed;
   }
   Point mid = advance(c.pl, b1, tm);
   mid.eps += cur_.eps;
-  Attempt b2 = attempt(c.pl, *c.st, mid, tt);
-  ++res.step_attempts;
-  x.iters += b2.iters;
-  if (!b2.ok) {
+  if (!counted_attempt(res, c, x, mid, tt, b2)) {
     a.why = b2.why;
     return Halves::failed;
   }

@@ -88,6 +88,8 @@ class Runner {
   StageControl begin_stage(const Stage& st);
   Increment begin_increment(const StageControl& c, int inc) const;
   void run_increment(PathResult& res, StageControl& c, Increment& x);
+  bool counted_attempt(PathResult& res, const StageControl& c, Increment& x, const Point& from,
+                       double t, Attempt& a) const;
   enum class Halves { accepted, rejected, failed };
   Halves check_by_halves(PathResult& res, StageControl& c, Increment& x, double tt, double used,
                          Attempt& a, Point& next, double& err);
