@@ -76,13 +76,7 @@ Column read_column(const JsonReader& cols, const std::string& quantity, bool req
     r.fail("sign",
            "sign convention not given: expected \"compression_positive\" or "
            "\"tension_positive\"");
-  const std::string s = r.string("sign", "a sign convention");
-  if (s == "compression_positive")
-    c.compression_positive = true;
-  else if (s == "tension_positive")
-    c.compression_positive = false;
-  else
-    r.fail("sign", "expected \"compression_positive\" or \"tension_positive\", got \"" + s + "\"");
+  c.compression_positive = r.choice("sign", {"compression_positive", "tension_positive"}) == 0;
   return c;
 }
 
@@ -240,11 +234,7 @@ FreeParameter read_parameter(const nlohmann::json& pj, std::size_t i, const std:
   if (!(p.lower < p.upper))
     r.fail("lower", "lower bound " + std::to_string(p.lower) + " is not below the upper bound " +
                         std::to_string(p.upper));
-  const std::string scale = r.string("scale", "\"linear\" or \"log\"", "linear");
-  if (scale == "log")
-    p.log_scale = true;
-  else if (scale != "linear")
-    r.fail("scale", "expected \"linear\" or \"log\", got \"" + scale + "\"");
+  p.log_scale = r.choice("scale", {"linear", "log"}, "linear") == 1;
   if (p.log_scale && !(p.lower > 0.0))
     r.fail("lower", "a log-scaled parameter needs a positive lower bound");
   if (r.has("start")) {
@@ -360,13 +350,7 @@ Experiment read_experiment(const nlohmann::json& ej, std::size_t i, const std::s
   for (const auto& o : c.experiments)
     if (o.name == e.name) r.fail("name", "experiment name '" + e.name + "' given twice");
   e.data_file = resolve(file, r.string("data", "a CSV file of measured points"));
-  const std::string role = r.string("role", "\"fit\" or \"predict\"");
-  if (role == "fit")
-    e.fit = true;
-  else if (role == "predict")
-    e.fit = false;
-  else
-    r.fail("role", "expected \"fit\" or \"predict\", got \"" + role + "\"");
+  e.fit = r.choice("role", {"fit", "predict"}) == 0;
   read_columns_and_weights(r, e);
   read_history(r, ej, file, pre, c, e);
   return e;

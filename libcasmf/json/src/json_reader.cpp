@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace casmf {
 
@@ -71,6 +72,34 @@ std::string JsonReader::string(const std::string& k, const std::string& what) co
 std::string JsonReader::string(const std::string& k, const std::string& what,
                                const std::string& fallback) const {
   return has(k) ? string(k, what) : fallback;
+}
+
+namespace {
+
+// '"a"', '"a" or "b"', '"a", "b" or "c"'
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::string t;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    t += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("\"" + names[i] + "\"");
+  return t;
+}
+
+}  // namespace
+
+std::size_t JsonReader::choice(const std::string& k, const std::vector<std::string>& names) const {
+  const std::string list = quoted_list(names);
+  const std::string v = string(k, list);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (v == names[i]) return i;
+  fail(k, "expected " + list + ", got \"" + v + "\"");
+}
+
+std::size_t JsonReader::choice(const std::string& k, const std::vector<std::string>& names,
+                               const std::string& fallback) const {
+  if (has(k)) return choice(k, names);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (fallback == names[i]) return i;
+  throw std::logic_error("JsonReader::choice: the fallback is not one of the names");
 }
 
 JsonReader JsonReader::object(const std::string& k) const {

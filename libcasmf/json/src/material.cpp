@@ -51,13 +51,9 @@ ThermalProperties thermal_from_json(const JsonReader& t, double rho_i) {
   th.rho_s = t.positive("rho_s", "the solid density (kg/m^3)");
   th.rho_l = t.positive("rho_l", "the water density (kg/m^3)");
   th.rho_i = rho_i;
-  const std::string mix = t.string("mixing", "\"geometric\" or \"arithmetic\"", "geometric");
-  if (mix == "geometric")
-    th.mixing = ConductivityMixing::geometric;
-  else if (mix == "arithmetic")
-    th.mixing = ConductivityMixing::arithmetic;
-  else
-    t.fail("mixing", "expected \"geometric\" or \"arithmetic\", got \"" + mix + "\"");
+  th.mixing = t.choice("mixing", {"geometric", "arithmetic"}, "geometric") == 0
+                  ? ConductivityMixing::geometric
+                  : ConductivityMixing::arithmetic;
   return th;
 }
 
@@ -131,20 +127,11 @@ Material material_from_json(const nlohmann::json& j, const std::string& file) {
   P.nc = r.number("nc", "the CASM shape exponent (-)");
   P.R0 = r.number("R0", "the subloading evolution rate (-)");
   P.subloading = r.boolean("subloading");
-  const std::string flow = r.string("flow_rule", "\"rowe\" or \"associated\"");
-  if (flow == "rowe")
-    P.flow_rule = FlowRule::rowe;
-  else if (flow == "associated")
-    P.flow_rule = FlowRule::associated;
-  else
-    r.fail("flow_rule", "expected \"rowe\" or \"associated\", got \"" + flow + "\"");
-  const std::string form = r.string("subloading_form", "\"apex\" or \"literal\"", "apex");
-  if (form == "apex")
-    P.subloading_form = SubloadingForm::apex;
-  else if (form == "literal")
-    P.subloading_form = SubloadingForm::literal;
-  else
-    r.fail("subloading_form", "expected \"apex\" or \"literal\", got \"" + form + "\"");
+  P.flow_rule =
+      r.choice("flow_rule", {"rowe", "associated"}) == 0 ? FlowRule::rowe : FlowRule::associated;
+  P.subloading_form = r.choice("subloading_form", {"apex", "literal"}, "apex") == 0
+                          ? SubloadingForm::apex
+                          : SubloadingForm::literal;
   P.p_min = r.number("p_min", "the elastic-stiffness floor (Pa)", 1e3);
   P.alpha_T = r.number("alpha_T", "the volumetric thermal expansion coefficient (1/K)");
   ClausiusClapeyron cc;

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "casmf/io/input_error.hpp"
 
@@ -27,6 +28,11 @@ class JsonReader {
   bool boolean(const std::string& k, bool fallback) const;
   std::string string(const std::string& k, const std::string& what) const;
   std::string string(const std::string& k, const std::string& what,
+                     const std::string& fallback) const;
+  // A string that must be one of `names`, as its index in them: a missing key, or another
+  // string, fails with 'expected "a" or "b", got "c"'.
+  std::size_t choice(const std::string& k, const std::vector<std::string>& names) const;
+  std::size_t choice(const std::string& k, const std::vector<std::string>& names,
                      const std::string& fallback) const;
   JsonReader object(const std::string& k) const;
   // Rejects keys not in `allowed`; a temperature key without unit suffix gets a hint.
