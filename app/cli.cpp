@@ -35,28 +35,32 @@ Args parse(const std::vector<std::string>& argv, const std::set<std::string>& wi
   return a;
 }
 
-double Args::number(const std::string& k, double fallback) const {
-  const auto it = options.find(k);
-  if (it == options.end()) return fallback;
+namespace {
+
+// The whole of option k's value through `convert` (std::stod, std::stol), or fallback when absent.
+template <class T, class Convert>
+T converted(const Args& a, const std::string& k, T fallback, const char* what, Convert convert) {
+  const auto it = a.options.find(k);
+  if (it == a.options.end()) return fallback;
   try {
     std::size_t used = 0;
-    const double d = std::stod(it->second, &used);
-    if (used == it->second.size()) return d;
+    const T x = convert(it->second, &used);
+    if (used == it->second.size()) return x;
   } catch (const std::exception&) {
   }
-  throw UsageError("--" + k + " expects a number, got '" + it->second + "'");
+  throw UsageError("--" + k + " expects " + what + ", got '" + it->second + "'");
+}
+
+}  // namespace
+
+double Args::number(const std::string& k, double fallback) const {
+  return converted(*this, k, fallback, "a number",
+                   [](const std::string& v, std::size_t* used) { return std::stod(v, used); });
 }
 
 long Args::integer(const std::string& k, long fallback) const {
-  const auto it = options.find(k);
-  if (it == options.end()) return fallback;
-  try {
-    std::size_t used = 0;
-    const long n = std::stol(it->second, &used);
-    if (used == it->second.size()) return n;
-  } catch (const std::exception&) {
-  }
-  throw UsageError("--" + k + " expects an integer, got '" + it->second + "'");
+  return converted(*this, k, fallback, "an integer",
+                   [](const std::string& v, std::size_t* used) { return std::stol(v, used); });
 }
 
 void apply_threads(const Args& a) {
