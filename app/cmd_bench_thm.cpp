@@ -91,6 +91,35 @@ Rate measure(const BenchScene& sc, int n, int threads, long steps) {
   return w;
 }
 
+std::string thm_rates_csv(const std::vector<Rate>& rows) {
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "particles,solid_particles,plastic_at_end,substepped_at_end,threads,macro_steps,"
+         "mechanical_steps,loop_s,wall_s,"
+         "particle_steps_per_s,heat_s,water_s,mechanics_s,geometry_s,mech_neighbours_s,"
+         "mech_velocity_gradient_s,mech_constitutive_s,mech_momentum_s,mech_update_s\n";
+  for (const Rate& w : rows)
+    csv << w.particles << "," << w.solid << "," << w.plastic << "," << w.substepped << ","
+        << w.threads << "," << w.macro << "," << w.mech << "," << w.loop << "," << w.wall << ","
+        << w.rate << "," << w.heat << "," << w.water << "," << w.mechanics << "," << w.geometry
+        << "," << w.m_nbr << "," << w.m_grad << "," << w.m_const << "," << w.m_mom << "," << w.m_upd
+        << "\n";
+  return csv.str();
+}
+
+// The table of each run's rate and its time split (per cent of the loop).
+void print_split(const std::vector<Rate>& rows) {
+  std::printf("\n%8s %3s %6s %10s %6s %6s %6s %6s | %6s %6s %6s %6s %6s (%% of the loop)\n",
+              "particles", "thr", "steps", "pst/s", "heat", "water", "mech", "geom", "nbr", "grad",
+              "const", "mom", "upd");
+  for (const Rate& w : rows) {
+    auto pc = [&](double v) { return w.loop > 0 ? 100.0 * v / w.loop : 0.0; };
+    std::printf("%8zu %3d %6ld %10.3g %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %6.1f %6.1f %6.1f\n",
+                w.particles, w.threads, w.macro, w.rate, pc(w.heat), pc(w.water), pc(w.mechanics),
+                pc(w.geometry), pc(w.m_nbr), pc(w.m_grad), pc(w.m_const), pc(w.m_mom), pc(w.m_upd));
+  }
+}
+
 int bench_thm(const std::vector<std::string>& argv) {
   const Args a = parse(argv, {"out", "steps"}, {"quick"});
   const std::string out = a.option("out", "out/bench/thm");
@@ -122,35 +151,15 @@ int bench_thm(const std::vector<std::string>& argv) {
     }
   omp_set_num_threads(max_threads);
 
-  std::ostringstream csv;
-  csv.precision(6);
-  csv << "particles,solid_particles,plastic_at_end,substepped_at_end,threads,macro_steps,"
-         "mechanical_steps,loop_s,wall_s,"
-         "particle_steps_per_s,heat_s,water_s,mechanics_s,geometry_s,mech_neighbours_s,"
-         "mech_velocity_gradient_s,mech_constitutive_s,mech_momentum_s,mech_update_s\n";
-  for (const Rate& w : rows)
-    csv << w.particles << "," << w.solid << "," << w.plastic << "," << w.substepped << ","
-        << w.threads << "," << w.macro << "," << w.mech << "," << w.loop << "," << w.wall << ","
-        << w.rate << "," << w.heat << "," << w.water << "," << w.mechanics << "," << w.geometry
-        << "," << w.m_nbr << "," << w.m_grad << "," << w.m_const << "," << w.m_mom << "," << w.m_upd
-        << "\n";
   const std::string path = (fs::path(out) / "thm_rates.csv").string();
-  write_file_atomic(path, csv.str());
+  write_file_atomic(path, thm_rates_csv(rows));
   json s;
   s["scene"] = thm_block(sc, 100, 0.0);
   s["rate"] = "macro steps x real particles / (heat + water + mechanics + geometry seconds)";
   s["provenance"] = prov.finish();
   write_file_atomic((fs::path(out) / "summary.json").string(), s.dump(2) + "\n");
 
-  std::printf("\n%8s %3s %6s %10s %6s %6s %6s %6s | %6s %6s %6s %6s %6s (%% of the loop)\n",
-              "particles", "thr", "steps", "pst/s", "heat", "water", "mech", "geom", "nbr", "grad",
-              "const", "mom", "upd");
-  for (const Rate& w : rows) {
-    auto pc = [&](double v) { return w.loop > 0 ? 100.0 * v / w.loop : 0.0; };
-    std::printf("%8zu %3d %6ld %10.3g %6.1f %6.1f %6.1f %6.1f | %6.1f %6.1f %6.1f %6.1f %6.1f\n",
-                w.particles, w.threads, w.macro, w.rate, pc(w.heat), pc(w.water), pc(w.mechanics),
-                pc(w.geometry), pc(w.m_nbr), pc(w.m_grad), pc(w.m_const), pc(w.m_mom), pc(w.m_upd));
-  }
+  print_split(rows);
   std::printf("written %s\n", path.c_str());
   return 0;
 }
