@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include <omp.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -31,6 +33,41 @@ Args parse(const std::vector<std::string>& argv, const std::set<std::string>& wi
     }
   }
   return a;
+}
+
+namespace {
+
+// The whole of option k's value through `convert` (std::stod, std::stol), or fallback when absent.
+template <class T, class Convert>
+T converted(const Args& a, const std::string& k, T fallback, const char* what, Convert convert) {
+  const auto it = a.options.find(k);
+  if (it == a.options.end()) return fallback;
+  try {
+    std::size_t used = 0;
+    const T x = convert(it->second, &used);
+    if (used == it->second.size()) return x;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("--" + k + " expects " + what + ", got '" + it->second + "'");
+}
+
+}  // namespace
+
+double Args::number(const std::string& k, double fallback) const {
+  return converted(*this, k, fallback, "a number",
+                   [](const std::string& v, std::size_t* used) { return std::stod(v, used); });
+}
+
+long Args::integer(const std::string& k, long fallback) const {
+  return converted(*this, k, fallback, "an integer",
+                   [](const std::string& v, std::size_t* used) { return std::stol(v, used); });
+}
+
+void apply_threads(const Args& a) {
+  if (!a.options.count("threads")) return;
+  const long n = a.integer("threads", 0);
+  if (n < 1) throw UsageError("--threads: expected a positive integer");
+  omp_set_num_threads(int(n));
 }
 
 std::string default_out(const std::string& command, const std::string& input) {

@@ -51,19 +51,15 @@ ThermalProperties thermal_from_json(const JsonReader& t, double rho_i) {
   th.rho_s = t.positive("rho_s", "the solid density (kg/m^3)");
   th.rho_l = t.positive("rho_l", "the water density (kg/m^3)");
   th.rho_i = rho_i;
-  const std::string mix = t.string("mixing", "\"geometric\" or \"arithmetic\"", "geometric");
-  if (mix == "geometric")
-    th.mixing = ConductivityMixing::geometric;
-  else if (mix == "arithmetic")
-    th.mixing = ConductivityMixing::arithmetic;
-  else
-    t.fail("mixing", "expected \"geometric\" or \"arithmetic\", got \"" + mix + "\"");
+  th.mixing = t.choice("mixing", {"geometric", "arithmetic"}, "geometric") == 0
+                  ? ConductivityMixing::geometric
+                  : ConductivityMixing::arithmetic;
   return th;
 }
 
 namespace {
 
-// The "hydraulic" block: permeability and water storage.
+// The `hydraulic` object: the permeability law and the water storage n/Kl.
 void hydraulic_from_json(const JsonReader& h, const CasmfParams& P, Material& m) {
   h.only({"k0", "e0_k", "Ck", "gl", "Srmin", "Srmax", "n_over_Kl", "m"});
   Permeability k;
@@ -82,19 +78,21 @@ void hydraulic_from_json(const JsonReader& h, const CasmfParams& P, Material& m)
   m.permeability = k;
 }
 
-// The "initial_state" block: optional p0*, s0, e0 and OCR.
-void initial_state_from_json(const JsonReader& s, Material& m) {
+// The `initial_state` object: defaults of p0, s0, e0 or OCR for the paths that use the material.
+InitialStateDefaults initial_state_from_json(const JsonReader& s) {
+  InitialStateDefaults d;
   s.only({"p0", "s0", "e0", "OCR"});
-  if (s.has("p0")) m.initial.p0 = s.positive("p0", "the initial p0* (Pa)");
+  if (s.has("p0")) d.p0 = s.positive("p0", "the initial p0* (Pa)");
   if (s.has("s0")) {
-    m.initial.s0 = s.number("s0", "the initial SI threshold s0 (Pa)");
-    if (*m.initial.s0 < 0.0) s.fail("s0", "expected s0 >= 0 (Pa)");
+    d.s0 = s.number("s0", "the initial SI threshold s0 (Pa)");
+    if (*d.s0 < 0.0) s.fail("s0", "expected s0 >= 0 (Pa)");
   }
-  if (s.has("e0")) m.initial.e0 = s.positive("e0", "the initial void ratio (-)");
+  if (s.has("e0")) d.e0 = s.positive("e0", "the initial void ratio (-)");
   if (s.has("OCR")) {
-    m.initial.OCR = s.number("OCR", "the over-consolidation ratio p0*/p* (-)");
-    if (*m.initial.OCR < 1.0) s.fail("OCR", "expected OCR >= 1 (-)");
+    d.OCR = s.number("OCR", "the over-consolidation ratio p0*/p* (-)");
+    if (*d.OCR < 1.0) s.fail("OCR", "expected OCR >= 1 (-)");
   }
+  return d;
 }
 
 }  // namespace
@@ -129,20 +127,11 @@ Material material_from_json(const nlohmann::json& j, const std::string& file) {
   P.nc = r.number("nc", "the CASM shape exponent (-)");
   P.R0 = r.number("R0", "the subloading evolution rate (-)");
   P.subloading = r.boolean("subloading");
-  const std::string flow = r.string("flow_rule", "\"rowe\" or \"associated\"");
-  if (flow == "rowe")
-    P.flow_rule = FlowRule::rowe;
-  else if (flow == "associated")
-    P.flow_rule = FlowRule::associated;
-  else
-    r.fail("flow_rule", "expected \"rowe\" or \"associated\", got \"" + flow + "\"");
-  const std::string form = r.string("subloading_form", "\"apex\" or \"literal\"", "apex");
-  if (form == "apex")
-    P.subloading_form = SubloadingForm::apex;
-  else if (form == "literal")
-    P.subloading_form = SubloadingForm::literal;
-  else
-    r.fail("subloading_form", "expected \"apex\" or \"literal\", got \"" + form + "\"");
+  P.flow_rule =
+      r.choice("flow_rule", {"rowe", "associated"}) == 0 ? FlowRule::rowe : FlowRule::associated;
+  P.subloading_form = r.choice("subloading_form", {"apex", "literal"}, "apex") == 0
+                          ? SubloadingForm::apex
+                          : SubloadingForm::literal;
   P.p_min = r.number("p_min", "the elastic-stiffness floor (Pa)", 1e3);
   P.alpha_T = r.number("alpha_T", "the volumetric thermal expansion coefficient (1/K)");
   ClausiusClapeyron cc;
@@ -159,7 +148,7 @@ Material material_from_json(const nlohmann::json& j, const std::string& file) {
   if (r.has("thermal")) m.thermal = thermal_from_json(r.object("thermal"), cc.rho_i);
 
   if (r.has("hydraulic")) hydraulic_from_json(r.object("hydraulic"), P, m);
-  if (r.has("initial_state")) initial_state_from_json(r.object("initial_state"), m);
+  if (r.has("initial_state")) m.initial = initial_state_from_json(r.object("initial_state"));
   return m;
 }
 
