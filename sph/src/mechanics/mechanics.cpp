@@ -353,9 +353,12 @@ void Mechanics::momentum() {
       double txx = S[i][0] + S[j][0], tyy = S[i][1] + S[j][1], txy = S[i][2] + S[j][2];
       const double vx = F_.v[0][i] - F_.v[0][j], vy = F_.v[1][i] - F_.v[1][j];
       const double vr = vx * rx + vy * ry;
-      if (vr < 0.0 && (alpha > 0.0 || beta > 0.0)) {
+      // the linear term on receding pairs too (docs/sph-model.md section 8.1): it is the only
+      // damping of the hourglass mode the corrected velocity gradient does not see
+      if (alpha > 0.0 || (vr < 0.0 && beta > 0.0)) {
         const double mu = h * vr / (d2 + 0.01 * h * h);
-        const double Pi = (-alpha * cbar * mu + beta * mu * mu) / (0.5 * (F_.rho[i] + F_.rho[j]));
+        const double Pi = (-alpha * cbar * mu + (vr < 0.0 ? beta * mu * mu : 0.0)) /
+                          (0.5 * (F_.rho[i] + F_.rho[j]));
         txx -= Pi;
         tyy -= Pi;
       }
