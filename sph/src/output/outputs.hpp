@@ -1,5 +1,7 @@
 // Writers of profiles.csv, probes.csv, particles/*.vtu + particles.pvd (internal to casmf_sph).
 #pragma once
+#include <cstdint>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +17,33 @@ void vtu_header(std::ostream& o, std::size_t N);
 void vtu_points_and_cells(std::ostream& o, const std::vector<double>& x,
                           const std::vector<double>& y, std::size_t N);
 
+// A CSV file that grows by rows (profiles.csv, probes.csv; docs/sph-scenes.md, "Output files").
+// The rows go to PATH.part as they come, flushed at the end of every output time; PATH itself is
+// only ever a complete file: a copy of the rows so far is written to a temporary name and
+// renamed over PATH at the first output time, whenever the rows since the last copy are at
+// least as many bytes as that copy (so the copies of a run add up to at most twice the final
+// file, whatever the number of output times), and at publish(); finish() (or the destructor,
+// when the run stops on an error) renames PATH.part over PATH.
+class CsvAppender {
+ public:
+  CsvAppender() = default;
+  ~CsvAppender();
+  CsvAppender(const CsvAppender&) = delete;
+  CsvAppender& operator=(const CsvAppender&) = delete;
+  // path empty: the rows are formatted and dropped (a run without an output folder).
+  void open(std::string path, const std::string& header);
+  std::ostream& rows() { return path_.empty() ? null_ : part_; }
+  void end_rows();  // the rows of one output time are complete
+  void publish();   // PATH = the rows so far (temporary name, rename)
+  void finish();    // PATH.part renamed to PATH; no more rows
+
+ private:
+  std::string path_;
+  std::ofstream part_;
+  std::ostream null_{nullptr};  // discards (badbit)
+  std::uintmax_t published_ = 0;
+};
+
 class OutputWriter {
  public:
   OutputWriter(Model& m, std::string dir);
@@ -23,6 +52,8 @@ class OutputWriter {
   void profiles(double t);
   void probes(double t);
   void vtu(double t);
+  void publish();  // profiles.csv and probes.csv complete up to now (checkpoints)
+  void finish();   // the end of the run
   // The values of every field on the real and boundary particles.
   std::vector<std::vector<double>> field_values() const;
 
@@ -31,7 +62,7 @@ class OutputWriter {
   Model& m_;
   std::string dir_;
   std::vector<std::string> fields_;
-  std::ostringstream profiles_, probes_;
+  CsvAppender profiles_, probes_;
   std::vector<std::int32_t> probe_particle_;
   std::vector<std::pair<double, std::string>> vtus_;
 };

@@ -116,25 +116,35 @@ RunResult run(Model& m, const RunOptions& o) {
     for (RunMonitor* mon : o.monitors) mon->start(m);
   }
   const auto t0 = Clock::now();
+  double t_out = 0.0;  // wall time in the output writers (summary.json: output_wall_s)
+  auto timed = [&](auto&& write) {
+    const auto c0 = Clock::now();
+    write();
+    t_out += std::chrono::duration<double>(Clock::now() - c0).count();
+  };
   auto on_event = [&](std::size_t k, double t) {
     const int f = ev.flags[k];
     if (f & 1) {
-      out.profiles(t);
+      timed([&] { out.profiles(t); });
       for (RunMonitor* mon : o.monitors) mon->output(m, t);
     }
     if (f & 2) {
-      out.probes(t);
+      timed([&] { out.probes(t); });
       for (RunMonitor* mon : o.monitors) mon->probes(m, t);
     }
-    if (f & 5) out.vtu(t);
+    if (f & 5) timed([&] { out.vtu(t); });
   };
   Progress progress(m, o.progress);
   const ProgressFn pf = [&](double t, long steps) { progress(t, steps); };
   run_time_loop(m, ev.times, on_event, pf, res, o);
+  timed([&] { out.finish(); });
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (o.progress && res.wall_s > 3.0) std::fprintf(stderr, "\n");
   res.energy_final = total_enthalpy(m);
   for (RunMonitor* mon : o.monitors) mon->finish(m, res, o.out_dir);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", t_out);
+  res.summary_sections.emplace_back("/output_wall_s", buf);
   write_summary(m, res, o, prov);
   return res;
 }
