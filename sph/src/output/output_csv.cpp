@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -60,37 +61,78 @@ std::string csv_name(const std::string& s) {
 }
 
 // The weights of `interpolate` (core/model.cpp) at one point, found once and applied to every
-// field: the same sums in the same order, so the same bits as interpolate field by field.
-struct Stencil {
-  std::int64_t hit = -1;  // a real particle on the point: its value
-  std::vector<std::size_t> idx;
-  std::vector<double> w;
-  void build(const Model& m, double x, double y) {
+// field: the same terms summed in the same (particle) order, so the same bits as interpolate
+// field by field. The candidates come from a grid of cells of side 2h built once per output
+// time (five cells across, so round-off at a cell's edge loses no particle within 2h).
+class Stencil {
+ public:
+  explicit Stencil(const Model& m) : m_(m) {
     const auto& P = m.P();
-    const double tol2 = 1e-12 * m.scene.dx * m.scene.dx, r2max = 4.0 * m.h * m.h;
-    hit = -1;
-    idx.clear();
-    w.clear();
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    cell_ = 2.0 * m.h;
+    if (P.size() == 0) return;
+    x0_ = *std::min_element(P.x[0].begin(), P.x[0].end());
+    y0_ = *std::min_element(P.x[1].begin(), P.x[1].end());
+    const double x1 = *std::max_element(P.x[0].begin(), P.x[0].end());
+    const double y1 = *std::max_element(P.x[1].begin(), P.x[1].end());
+    nx_ = long((x1 - x0_) / cell_) + 1;
+    ny_ = long((y1 - y0_) / cell_) + 1;
+    start_.assign(std::size_t(nx_ * ny_) + 1, 0);
+    std::vector<long> c(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) ++start_[std::size_t((c[i] = cell(i)) + 1)];
+    for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
+    order_.resize(P.size());
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < P.size(); ++i) order_[fill[std::size_t(c[i])]++] = i;
+  }
+  void build(double x, double y) {
+    const auto& P = m_.P();
+    const double tol2 = 1e-12 * m_.scene.dx * m_.scene.dx, r2max = 4.0 * m_.h * m_.h;
+    hit_ = -1;
+    idx_.clear();
+    w_.clear();
+    cand_.clear();
+    const long ix = long(std::floor((x - x0_) / cell_)), iy = long(std::floor((y - y0_) / cell_));
+    for (long b = std::max(0L, iy - 2); b <= std::min(ny_ - 1, iy + 2); ++b)
+      for (long a = std::max(0L, ix - 2); a <= std::min(nx_ - 1, ix + 2); ++a) {
+        const std::size_t k = std::size_t(b * nx_ + a);
+        cand_.insert(cand_.end(), order_.begin() + long(start_[k]),
+                     order_.begin() + long(start_[k + 1]));
+      }
+    std::sort(cand_.begin(), cand_.end());
+    for (std::size_t i : cand_) {
       const double dx = P.x[0][i] - x, dy = P.x[1][i] - y, d2 = dx * dx + dy * dy;
       if (d2 < tol2 && P.kind[i] == Kind::real) {
-        hit = std::int64_t(i);
+        hit_ = std::int64_t(i);
         return;
       }
       if (d2 >= r2max) continue;
-      idx.push_back(i);
-      w.push_back(P.V[i] * m.kernel.W(std::sqrt(d2)));
+      idx_.push_back(i);
+      w_.push_back(P.V[i] * m_.kernel.W(std::sqrt(d2)));
     }
   }
   double apply(const std::vector<double>& f) const {
-    if (hit >= 0) return f[std::size_t(hit)];
+    if (hit_ >= 0) return f[std::size_t(hit_)];
     double num = 0.0, den = 0.0;
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      num += w[k] * f[idx[k]];
-      den += w[k];
+    for (std::size_t k = 0; k < idx_.size(); ++k) {
+      num += w_[k] * f[idx_[k]];
+      den += w_[k];
     }
     return den > 0 ? num / den : NAN;
   }
+
+ private:
+  long cell(std::size_t i) const {
+    const auto& P = m_.P();
+    const long a = std::clamp(long((P.x[0][i] - x0_) / cell_), 0L, nx_ - 1);
+    const long b = std::clamp(long((P.x[1][i] - y0_) / cell_), 0L, ny_ - 1);
+    return b * nx_ + a;
+  }
+  const Model& m_;
+  double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
+  long nx_ = 0, ny_ = 0;
+  std::vector<std::size_t> start_, order_, cand_, idx_;
+  std::vector<double> w_;
+  std::int64_t hit_ = -1;
 };
 }  // namespace
 
@@ -179,14 +221,14 @@ void OutputWriter::profiles(double t) {
   if (m_.scene.profiles.empty()) return;
   const auto v = field_values();
   std::ostream& o = profiles_.rows();
-  Stencil st;
+  Stencil st(m_);
   for (const ProfileSpec& p : m_.scene.profiles)
     for (int k = 0; k < p.points; ++k) {
       const double f = double(k) / (p.points - 1);
       const double x = p.from[0] + f * (p.to[0] - p.from[0]);
       const double y = p.from[1] + f * (p.to[1] - p.from[1]);
       o << p.name << "," << t << "," << x << "," << y;
-      st.build(m_, x, y);
+      st.build(x, y);
       for (const auto& fv : v) o << "," << st.apply(fv);
       o << "\n";
     }
@@ -197,11 +239,11 @@ void OutputWriter::probes(double t) {
   if (m_.scene.probes.empty()) return;
   const auto v = field_values();
   std::ostream& o = probes_.rows();
-  Stencil st;
+  Stencil st(m_);
   for (std::size_t k = 0; k < m_.scene.probes.size(); ++k) {
     const ProbeSpec& p = m_.scene.probes[k];
     o << t << "," << csv_name(p.name);
-    if (!p.follow_particle) st.build(m_, p.at[0], p.at[1]);
+    if (!p.follow_particle) st.build(p.at[0], p.at[1]);
     for (const auto& fv : v)
       o << "," << (p.follow_particle ? fv[probe_particle_[k]] : st.apply(fv));
     o << "\n";
