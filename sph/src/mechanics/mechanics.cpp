@@ -152,21 +152,33 @@ void Mechanics::strain_increments(double dt, std::vector<Vec6>& deps, std::vecto
   const std::size_t N = P.size();
   const double r2 = K.support() * K.support();
   const double max_cond = m_.scene.max_condition;
+  // what the pair loop reads of a neighbour, packed per particle (one or two cache lines a
+  // neighbour instead of six); the arithmetic below is unchanged, so are its bits
+  struct Nb {
+    double x, y, vx, vy, m, rho;
+  };
+  std::vector<Nb> pk(N);
+#pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
+  for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
+    const std::size_t i = std::size_t(ii);
+    pk[i] = {P.x[0][i], P.x[1][i], F_.v[0][i], F_.v[1][i], F_.m[i], F_.rho[i]};
+  }
 #pragma omp parallel for schedule(static) if (std::int64_t(N) > parallel_threshold)
   for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
     const std::size_t i = std::size_t(ii);
     if (!integrated(F_.mode[i])) continue;
+    const Nb pi = pk[i];
     double M[2][2] = {{0, 0}, {0, 0}}, G[2][2] = {{0, 0}, {0, 0}};
     for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
-      const std::int32_t j = nbr_.index[k];
-      const double rx = P.x[0][j] - P.x[0][i], ry = P.x[1][j] - P.x[1][i];
+      const Nb& pj = pk[std::size_t(nbr_.index[k])];
+      const double rx = pj.x - pi.x, ry = pj.y - pi.y;
       const double d2 = rx * rx + ry * ry;
       if (d2 >= r2) continue;
       const double d = std::sqrt(d2);
-      const double f = -K.dWdr(d) / d * F_.m[j] / F_.rho[j];  // V_j grad_i W_ij = f r
+      const double f = -K.dWdr(d) / d * pj.m / pj.rho;  // V_j grad_i W_ij = f r
       const double gx = f * rx, gy = f * ry;
       M[0][0] += rx * gx, M[0][1] += rx * gy, M[1][0] += ry * gx, M[1][1] += ry * gy;
-      const double dvx = F_.v[0][j] - F_.v[0][i], dvy = F_.v[1][j] - F_.v[1][i];
+      const double dvx = pj.vx - pi.vx, dvy = pj.vy - pi.vy;
       G[0][0] += dvx * gx, G[0][1] += dvx * gy, G[1][0] += dvy * gx, G[1][1] += dvy * gy;
     }
     // corrected: grad v = G M^{-1} (M symmetric), guarded by its condition number
@@ -283,24 +295,31 @@ void Mechanics::momentum() {
   const std::size_t N = P.size();
   const double h = m_.h, r2 = K.support() * K.support();
   const double n_exp = spec_.n_stress > 0.0 ? spec_.n_stress : K.W(0.0) / W_dx_;
+  // what the pair loop reads of a particle, packed (one or two cache lines a neighbour instead
+  // of ten): position, velocity, density, mass, S = total sigma / rho^2 (xx, yy, xy) and the
   // artificial stress R (Gray, Monaghan & Swift 2001), over rho^2 already
-  std::vector<std::array<double, 3>> R(N, {0.0, 0.0, 0.0});
-  std::vector<std::array<double, 3>> S(N);  // sigma / rho^2 (xx, yy, xy), total stress
+  struct Nb {
+    double x, y, vx, vy, rho, m;
+    std::array<double, 3> S, R;
+  };
+  std::vector<Nb> pk(N);
   for (std::size_t i = 0; i < N; ++i) {
+    Nb& p = pk[i];
+    p = {P.x[0][i], P.x[1][i], F_.v[0][i], F_.v[1][i], F_.rho[i], F_.m[i], {}, {0.0, 0.0, 0.0}};
     const double ir2 = 1.0 / (F_.rho[i] * F_.rho[i]);
     const Vec6& sg = F_.state[i].sig;
     // total stress sigma = sigma* - Sr pl I
     const double spl = F_.Sr[i] * F_.pl[i];
-    S[i] = {(sg[0] - spl) * ir2, (sg[1] - spl) * ir2, sg[3] * ir2};
+    p.S = {(sg[0] - spl) * ir2, (sg[1] - spl) * ir2, sg[3] * ir2};
     if (spec_.eps_stress <= 0.0) continue;
-    const double sxx = S[i][0], syy = S[i][1], sxy = S[i][2];
+    const double sxx = p.S[0], syy = p.S[1], sxy = p.S[2];
     const double th = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
     const double c = std::cos(th), s = std::sin(th);
     const double a = c * c * sxx + 2 * c * s * sxy + s * s * syy;
     const double b = s * s * sxx - 2 * c * s * sxy + c * c * syy;
     const double ra = a > 0.0 ? -spec_.eps_stress * a : 0.0;
     const double rb = b > 0.0 ? -spec_.eps_stress * b : 0.0;
-    R[i] = {c * c * ra + s * s * rb, s * s * ra + c * c * rb, c * s * (ra - rb)};
+    p.R = {c * c * ra + s * s * rb, s * s * ra + c * c * rb, c * s * (ra - rb)};
   }
   const double cd = eta_ * c_max_ / h;  // eta_d sqrt(E / (rho h^2))
   const double alpha = spec_.alpha_visc, beta = spec_.beta_visc, cbar = c_max_;
@@ -311,34 +330,37 @@ void Mechanics::momentum() {
       F_.a[0][i] = F_.a[1][i] = 0.0;
       continue;
     }
+    const Nb& pi = pk[i];
+    const auto &Si = pi.S, &Ri = pi.R;
     double ax = 0.0, ay = 0.0;
     for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
-      const std::int32_t j = nbr_.index[k];
-      const double rx = P.x[0][i] - P.x[0][j], ry = P.x[1][i] - P.x[1][j];  // x_ij
+      const Nb& pj = pk[std::size_t(nbr_.index[k])];
+      const auto &Sj = pj.S, &Rj = pj.R;
+      const double rx = pi.x - pj.x, ry = pi.y - pj.y;  // x_ij
       const double d2 = rx * rx + ry * ry;
       if (d2 >= r2) continue;
       const double d = std::sqrt(d2);
       const double f = K.dWdr(d) / d;  // grad_i W_ij = f x_ij
-      double txx = S[i][0] + S[j][0], tyy = S[i][1] + S[j][1], txy = S[i][2] + S[j][2];
-      const double vx = F_.v[0][i] - F_.v[0][j], vy = F_.v[1][i] - F_.v[1][j];
+      double txx = Si[0] + Sj[0], tyy = Si[1] + Sj[1], txy = Si[2] + Sj[2];
+      const double vx = pi.vx - pj.vx, vy = pi.vy - pj.vy;
       const double vr = vx * rx + vy * ry;
       if (vr < 0.0 && (alpha > 0.0 || beta > 0.0)) {
         const double mu = h * vr / (d2 + 0.01 * h * h);
-        const double Pi = (-alpha * cbar * mu + beta * mu * mu) / (0.5 * (F_.rho[i] + F_.rho[j]));
+        const double Pi = (-alpha * cbar * mu + beta * mu * mu) / (0.5 * (pi.rho + pj.rho));
         txx -= Pi;
         tyy -= Pi;
       }
       // the pow is the costliest term of the pair loop: only where either particle has an
       // artificial stress (a tensile principal stress); the sum is unchanged otherwise
-      const bool has_R = R[i][0] != 0.0 || R[i][1] != 0.0 || R[i][2] != 0.0 || R[j][0] != 0.0 ||
-                         R[j][1] != 0.0 || R[j][2] != 0.0;
+      const bool has_R = Ri[0] != 0.0 || Ri[1] != 0.0 || Ri[2] != 0.0 || Rj[0] != 0.0 ||
+                         Rj[1] != 0.0 || Rj[2] != 0.0;
       if (spec_.eps_stress > 0.0 && has_R) {
         const double fn = std::pow(K.W(d) / W_dx_, n_exp);
-        txx += fn * (R[i][0] + R[j][0]);
-        tyy += fn * (R[i][1] + R[j][1]);
-        txy += fn * (R[i][2] + R[j][2]);
+        txx += fn * (Ri[0] + Rj[0]);
+        tyy += fn * (Ri[1] + Rj[1]);
+        txy += fn * (Ri[2] + Rj[2]);
       }
-      const double mj = F_.m[j];
+      const double mj = pj.m;
       ax += mj * (txx * rx + txy * ry) * f;
       ay += mj * (txy * rx + tyy * ry) * f;
     }
