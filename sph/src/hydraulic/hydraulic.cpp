@@ -24,6 +24,9 @@ HydraulicKernel::HydraulicKernel(Particles<2>& P, const NeighbourList& L, const 
   fixed.assign(N, 0);
   Sr_.assign(N, 1.0);
   phase_rate.assign(P.n_real, 0.0);
+  q_darcy.assign(2 * P.n_real, 0.0);  // never resized: the heat kernel may hold its address
+  for (std::size_t m = 0; m < s_.materials.size(); ++m)
+    laws_.push_back(make_permeability(s_.materials[m], mats_[m].porosity));
   const double gw = s_.gamma_w();
   for (std::size_t i = 0; i < N; ++i) {
     const double y = P.x[1][i];
@@ -49,12 +52,11 @@ void HydraulicKernel::update_state(const std::vector<double>& T, const std::vect
   const std::size_t N = P_.size();
   for (std::size_t i = 0; i < N; ++i) {
     const HeatMaterial& M = mats_[P_.material[i]];
-    const HydraulicMaterial& H = s_.materials[P_.material[i]];
     const double Tf = M.has_curve ? M.curve.cc.Tf : -INFINITY;
     frozen[i] = T[i] < Tf - s_.dT_tol ? 1 : 0;  // the one frozen/thawed predicate
     Sr_[i] = Sr[i];
-    k[i] = H.relation ? H.relation->evaluate(Sr[i], H.void_ratio).k
-                      : (frozen[i] ? H.k_frozen : H.k_unfrozen);
+    const int mat = P_.material[i];
+    k[i] = laws_[mat]->evaluate(Sr[i], s_.materials[mat].void_ratio, frozen[i] != 0).k;
     if (i < P_.n_real && ponding_[i]) {
       fixed[i] = frozen[i] ? 0 : 1;
       if (fixed[i]) pl[i] = s_.gamma_w() * s_.ponding_head;
@@ -223,6 +225,19 @@ void HydraulicKernel::shepard() {
   for (std::size_t i = 0; i < n; ++i) pl[i] = work_[i];
   apply_mirrors(pl);
   pl_prev = pl;  // docs/sph-model.md section 6.5: p^{n-1} = p^n after every filtering
+}
+
+void HydraulicKernel::darcy_flux() {
+  const std::size_t N = P_.size(), n = P_.n_real;
+  const double gh = s_.head_gamma(), gw = s_.gamma_w();
+  work_.resize(N);
+  for (std::size_t i = 0; i < N; ++i) work_[i] = pl[i] + gh * P_.x[1][i];
+#pragma omp parallel for schedule(static) if (std::int64_t(n) > parallel_threshold)
+  for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
+    const auto g = gradient<2>(L_, G_, work_, std::size_t(i));
+    q_darcy[2 * i] = -k[i] / gw * g[0];
+    q_darcy[2 * i + 1] = -k[i] / gw * g[1];
+  }
 }
 
 double HydraulicKernel::water_mass(const std::vector<double>& Sr) const {

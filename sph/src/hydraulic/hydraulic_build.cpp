@@ -70,6 +70,10 @@ void build_hydraulic(Model& m) {
   m.hydro = std::make_unique<HydraulicKernel>(P, m.nbr, m.geom, m.kernel, s.materials,
                                               *m.scene.hydraulic, mode, drained, ponding);
   m.hydro->update_state(P.T, m.heat->Sr);
+  if (s.advection_flux == Scene::AdvectionFlux::darcy) {  // the water's flux carries the heat
+    m.hydro->darcy_flux();
+    m.heat->set_flux_field(m.hydro->q_darcy.data());
+  }
 }
 
 }  // namespace casmf::sph

@@ -36,10 +36,13 @@ void read_water_materials(const JsonReader& r, const Scene& s, HydraulicSpec& h)
       m.fail(hm.name,
              "hydraulic materials need a porosity: give \"porosity\" in materials." + hm.name);
     const JsonReader e = m.object(hm.name);
-    e.only({"k_m_s", "k_frozen_m_s", "permeability"});
+    e.only({"k_m_s", "k_frozen_m_s", "permeability", "Omega", "k_min_ratio"});
     HydraulicMaterial hmat;
     const std::string src =
-        e.string("permeability", "\"constant\" or \"material_file\"", "constant");
+        e.string("permeability", "\"constant\", \"material_file\" or \"impedance\"", "constant");
+    if (src != "impedance")
+      for (const char* k : {"Omega", "k_min_ratio"})
+        if (e.has(k)) e.fail(k, "only with \"permeability\": \"impedance\"");
     if (src == "material_file") {
       if (e.has("k_m_s") || e.has("k_frozen_m_s"))
         e.fail("k_m_s", "not allowed with \"permeability\": \"material_file\"");
@@ -48,6 +51,7 @@ void read_water_materials(const JsonReader& r, const Scene& s, HydraulicSpec& h)
       const Material mat = load_material(hm.file);
       if (!mat.permeability)
         e.fail("permeability", "the material file " + hm.file + " has no hydraulic permeability");
+      hmat.type = PermeabilityType::material_file;
       hmat.relation = *mat.permeability;
       hmat.void_ratio = hm.porosity / (1.0 - hm.porosity);
     } else if (src == "constant") {
@@ -57,8 +61,24 @@ void read_water_materials(const JsonReader& r, const Scene& s, HydraulicSpec& h)
                           ? e.number("k_frozen_m_s", "the frozen hydraulic conductivity (m/s)")
                           : hmat.k_unfrozen;
       if (!(hmat.k_frozen >= 0.0)) e.fail("k_frozen_m_s", "expected k >= 0 (m/s)");
+    } else if (src == "impedance") {
+      // k = ksat max(10^(-Omega n Si), k_min_ratio)
+      if (e.has("k_frozen_m_s"))
+        e.fail("k_frozen_m_s", "not allowed with \"impedance\" (k follows the ice content)");
+      if (!e.has("k_m_s"))
+        e.fail("k_m_s", "missing: expected ksat, the unfrozen conductivity (m/s)");
+      hmat.type = PermeabilityType::impedance;
+      hmat.k_unfrozen = e.positive("k_m_s", "the unfrozen hydraulic conductivity ksat (m/s)");
+      if (!e.has("Omega")) e.fail("Omega", "missing: expected the impedance factor Omega (-)");
+      hmat.Omega = e.number("Omega", "the impedance factor Omega (-)");
+      if (!(hmat.Omega >= 0.0)) e.fail("Omega", "expected Omega >= 0 (-)");
+      hmat.k_min_ratio = e.number("k_min_ratio", "the floor k_min / ksat (-)", 1e-9);
+      if (!(hmat.k_min_ratio > 0.0 && hmat.k_min_ratio <= 1.0))
+        e.fail("k_min_ratio", "expected 0 < k_min_ratio <= 1 (-)");
+      hmat.k_frozen = hmat.k_unfrozen;
     } else {
-      e.fail("permeability", "expected \"constant\" or \"material_file\", got \"" + src + "\"");
+      e.fail("permeability",
+             "expected \"constant\", \"material_file\" or \"impedance\", got \"" + src + "\"");
     }
     h.materials.push_back(hmat);
   }

@@ -218,13 +218,28 @@ void SceneReader::thermal() {
   s.first_order_correction = t.boolean("first_order_correction", s.first_order_correction);
   s.max_condition = t.number("max_condition", "the largest condition number of L (-)", 50.0);
   if (!(s.max_condition >= 1.0)) t.fail("max_condition", "expected >= 1 (-)");
-  if (t.has("advection")) {
+  if (t.has("advection") && t.json().at("advection").is_string()) {
+    // "darcy": the water's computed flux carries the heat; "none": no advection
+    const std::string a = t.string("advection", "\"darcy\", \"none\" or an object");
+    if (a == "darcy") {
+      if (!hydraulic)
+        t.fail("advection", "\"darcy\" needs \"hydraulic\" in physics (the computed flux)");
+      s.advection = true;
+      s.advection_flux = Scene::AdvectionFlux::darcy;
+    } else if (a != "none") {
+      t.fail("advection",
+             "expected \"darcy\", \"none\" or an object with darcy_flux_m_s or "
+             "seepage_velocity_m_s (the prescribed flux), got \"" +
+                 a + "\"");
+    }
+  } else if (t.has("advection")) {
     const JsonReader a = t.object("advection");
     a.only({"darcy_flux_m_s", "seepage_velocity_m_s"});
     const bool df = a.has("darcy_flux_m_s"), sv = a.has("seepage_velocity_m_s");
     if (df == sv)
       a.fail("darcy_flux_m_s", "expected exactly one of darcy_flux_m_s and seepage_velocity_m_s");
     s.advection = true;
+    s.advection_flux = Scene::AdvectionFlux::prescribed;
     s.seepage_velocity = sv;
     s.q = df ? point(a, "darcy_flux_m_s", "the Darcy flux [qx, qy] (m/s)")
              : point(a, "seepage_velocity_m_s", "the seepage velocity [wx, wy] (m/s)");
@@ -251,7 +266,8 @@ void SceneReader::thermal() {
     if (!(s.free_surface_threshold > 0.0 && s.free_surface_threshold < 1.0))
       f.fail("threshold", "expected 0 < threshold < 1 (-)");
     if (f.has("h_W_m2K"))
-      s.free_surface_h_W_m2K = req_positive(f, "h_W_m2K", "the heat-transfer coefficient (W/m^2/K)");
+      s.free_surface_h_W_m2K =
+          req_positive(f, "h_W_m2K", "the heat-transfer coefficient (W/m^2/K)");
   }
 }
 

@@ -43,6 +43,7 @@ ColumnFV freezing_column_fv(const Scene& s, const std::vector<double>& times) {
     p[i] = hs.water_table ? gw * (hs.water_table_y - y[i]) + hs.pl0 : hs.pl0;
   }
   const double Tf = M.curve.cc.Tf, eta = M.props.rho_i / M.props.rho_l, n = M.porosity;
+  const auto law = make_permeability(HM, n);  // the solver's law of this material
   auto props = [&]() {
     for (int i = 0; i < N; ++i) {
       const HeatState st = M.eval(T[i]);
@@ -51,8 +52,7 @@ ColumnFV freezing_column_fv(const Scene& s, const std::vector<double>& times) {
       C[i] = st.C_eff;
       Cap[i] = st.C_app;
       const bool fr = T[i] < Tf - hs.dT_tol;
-      kk[i] = HM.relation ? HM.relation->evaluate(Sr[i], HM.void_ratio).k
-                          : (fr ? HM.k_frozen : HM.k_unfrozen);
+      kk[i] = law->evaluate(Sr[i], HM.void_ratio, fr).k;
     }
   };
   props();

@@ -70,7 +70,8 @@ double Reference::operator()(double x, double t) {
     return fv_sample(fv_, r.length_m, x);
   }
   if (r.type == "advection_vga") {
-    const double w = M.rho_c_adv * s_.q[0];
+    const bool darcy = s_.advection_flux == Scene::AdvectionFlux::darcy;
+    const double w = M.rho_c_adv * (darcy ? darcy_qx_ : s_.q[0]);
     return s_.T0_C + advection_vga(x, t, M.rho_c, w, M.law.a, r.length_m, r.T_boundary_C - s_.T0_C);
   }
   if (r.type == "neumann") return neumann_.T(x, t);
@@ -100,7 +101,7 @@ class ProfileMonitor : public RunMonitor {
         T[q] = interpolate(m, TC, ps.from[0] + f_ * (ps.to[0] - ps.from[0]),
                            ps.from[1] + f_ * (ps.to[1] - ps.from[1]));
       }
-      kept_.push_back({p, t, std::move(T)});
+      kept_.push_back({p, t, std::move(T), mean_darcy_qx(m)});
     }
   }
   void finish(const Model& m, RunResult& res, const std::string& out_dir) override;
@@ -110,7 +111,16 @@ class ProfileMonitor : public RunMonitor {
     std::size_t profile;
     double t;
     std::vector<double> T;
+    double qx;  // the mean computed Darcy flux (thermal.advection "darcy"), m/s
   };
+  // the mean x flux of the real particles (NaN without the computed flux)
+  static double mean_darcy_qx(const Model& m) {
+    if (m.scene.advection_flux != Scene::AdvectionFlux::darcy) return NAN;
+    const auto& q = m.hydro->q_darcy;
+    double s = 0.0;
+    for (std::size_t i = 0; i < q.size(); i += 2) s += q[i];
+    return s / double(q.size() / 2);
+  }
   ProfileError error(const Scene& s, const Kept& k, std::ostream& csv) const;
   std::vector<std::unique_ptr<Reference>> refs_;
   std::vector<Kept> kept_;
@@ -124,6 +134,7 @@ ProfileError ProfileMonitor::error(const Scene& s, const Kept& k, std::ostream& 
   double sq = 0.0, ref_hi = -INFINITY, ref_lo = INFINITY, hi = -INFINITY, lo = INFINITY;
   const bool neumann = s.reference->type == "neumann";
   const double Tfront = neumann ? refs_[k.profile]->front_temperature_C() : 0.0;
+  refs_[k.profile]->set_darcy_flux(k.qx);
   for (int q = 0; q < ps.points; ++q) {
     const double f_ = double(q) / (ps.points - 1);
     const double x = ps.from[0] + f_ * (ps.to[0] - ps.from[0]);

@@ -19,7 +19,10 @@ struct HeatOptions {
   bool advection = false;
   std::array<double, D> q{};      // Darcy flux (m/s), or seepage velocity if seepage_velocity
   bool seepage_velocity = false;  // multiply q by n Sr per particle (docs/sph-model.md section 3.5)
-  bool stabilise = false;         // D_T of eqs. 71-74
+  // per real particle the computed Darcy flux (D values each, m/s; the water kernel's q_darcy,
+  // docs/sph-model.md section 3.6) in place of q; null: the prescribed q
+  const double* q_field = nullptr;
+  bool stabilise = false;  // D_T of eqs. 71-74
   double delta0 = 0.1;
   double h = 0.0, dx = 0.0;
 };
@@ -51,6 +54,8 @@ class HeatKernel {
     grad.assign(D * L.rows(), 0.0);
   }
   const HeatOptions<D>& options() const { return o_; }
+  // advect with the per-particle Darcy flux q_field (D values per real particle, m/s)
+  void set_flux_field(const double* q_field) { o_.q_field = q_field; }
   const std::vector<HeatSource>& sources() const { return src_; }
   const std::vector<HeatMaterial>& materials() const { return mats_; }
 
@@ -75,6 +80,10 @@ class HeatKernel {
     std::array<double, D> a{};
     if (!o_.advection) return a;
     const HeatMaterial& M = mats_[P_.material[i]];
+    if (o_.q_field) {
+      for (int m = 0; m < D; ++m) a[m] = M.rho_c_adv * o_.q_field[D * i + m];
+      return a;
+    }
     const double f = M.rho_c_adv * (o_.seepage_velocity ? M.porosity * Sr[i] : 1.0);
     for (int m = 0; m < D; ++m) a[m] = f * o_.q[m];
     return a;

@@ -11,9 +11,11 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "casmf/sph/heat_material.hpp"
+#include "casmf/sph/hydraulic_permeability.hpp"
 #include "casmf/sph/hydraulic_scene.hpp"
 #include "casmf/sph/kernel.hpp"
 #include "casmf/sph/operators.hpp"
@@ -58,6 +60,12 @@ class HydraulicKernel {
   // implicit_step start from p* with that same C.
   void begin_undrained(std::vector<double>& M);
   void end_undrained(const std::vector<double>& p_star);
+  // The Darcy flux of every real particle into q_darcy, q_i = -(k_i / gamma_w) grad(phi)_i with
+  // the corrected gradient of eq. 52 of the total head phi = pl + gamma_w y (Pa; without the
+  // elevation term when elevation_head is off), mirrors included (docs/sph-model.md section 3.6).
+  void darcy_flux();
+
+  std::vector<double> q_darcy;  // 2 per real particle, m/s (filled by darcy_flux)
 
   std::vector<double> pl, pl_prev, pl_init, k;  // Pa, Pa, Pa, m/s
   std::vector<std::uint8_t> frozen, fixed;
@@ -84,6 +92,7 @@ class HydraulicKernel {
   const CubicSpline<2>& K_;
   const std::vector<HeatMaterial>& mats_;
   const HydraulicSpec& s_;
+  std::vector<std::unique_ptr<PermeabilityLaw>> laws_;  // one per scene material
   std::vector<std::uint8_t> mode_, ponding_;
   std::vector<double> drained_pl_, Sr_;
   std::vector<double> work_, star_;

@@ -11,11 +11,17 @@ namespace casmf::sph {
 
 struct Scene;
 
+// hydraulic.materials.X.permeability: the law of k (hydraulic_permeability.hpp)
+enum class PermeabilityType { constant, material_file, impedance };
+
 struct HydraulicMaterial {
-  double k_unfrozen = 0.0;  // hydraulic conductivity, m/s (constant per state)
+  PermeabilityType type = PermeabilityType::constant;
+  double k_unfrozen = 0.0;  // hydraulic conductivity, m/s (constant per state; impedance: ksat)
   double k_frozen = 0.0;
   std::optional<Permeability> relation;  // libcasmf's k(Sr, e), from the material file
   double void_ratio = 0.0;               // e = n / (1 - n), for the relation
+  double Omega = 0.0;                    // impedance factor (-)
+  double k_min_ratio = 0.0;              // impedance floor k_min / ksat (-)
 };
 
 struct HydraulicBoundary {

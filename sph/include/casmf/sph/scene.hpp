@@ -94,6 +94,10 @@ struct Scene {
   bool corrected = true;               // corrected gradient (false: symmetric pair form)
   bool first_order_correction = true;  // the gradient term of eq. 53
   double max_condition = 50.0;
+  // thermal.advection: the flux that carries heat (docs/sph-scenes.md); advection is true for
+  // prescribed and darcy
+  enum class AdvectionFlux { none, prescribed, darcy };
+  AdvectionFlux advection_flux = AdvectionFlux::none;
   bool advection = false, seepage_velocity = false;
   std::array<double, 2> q{};
   bool stabilise = false;

@@ -17,9 +17,12 @@ class Reference {
   double operator()(double x, double t);
   double front(double t) const;  // neumann only
   double front_temperature_C() const;
+  // advection_vga with thermal.advection "darcy": the computed flux qx (m/s) the solution uses
+  void set_darcy_flux(double qx) { darcy_qx_ = qx; }
 
  private:
   const Scene& s_;
+  double darcy_qx_ = NAN;
   std::vector<Piece> init_;
   Neumann neumann_{};
   double cached_t_ = -1.0;
