@@ -28,32 +28,47 @@ const auto read_json = test::read_data_json;
 struct ColumnRun {
   DarcyColumnError q;
   double e_inf = NAN;
+  double net_inflow_m3 = NAN;  // water in through the drained faces, m^3 per m
+  double through_m3 = NAN;     // q H t: the volume that crossed the column, m^3 per m
 };
 
-ColumnRun run_column(const json& j, const std::string& name) {
+ColumnRun run_column(const std::string& name, double end_s = 0.0) {
   SceneOverrides o;
   o.vtu = false;
-  auto m = build_model(scene_from_json(j, data("scenes/" + name), o));
+  if (end_s > 0.0) o.end_s = end_s;
+  auto m = build_model(load_scene(data("scenes/" + name), o));
   RunOptions ro;
   ro.progress = false;
   const RunResult r = run_with_references(*m, ro);
   ColumnRun c;
   c.q = darcy_column_error(*m);
   if (!r.errors.empty()) c.e_inf = r.errors.back().e_inf;
+  const auto& box = m->scene.bodies[0].box;
+  c.net_inflow_m3 = m->hydro->inflow_volume;
+  c.through_m3 = c.q.q_expected * (box[3] - box[1]) * m->scene.end_s;
   return c;
 }
 
 }  // namespace
 
-TEST(DarcyAdvection, FluxIsKDhOverLAndProfileWithin1Percent) {
-  for (const char* name : {"darcy_advection_pe05.json", "darcy_advection_pe5.json"}) {
-    const ColumnRun c = run_column(read_json(std::string("scenes/") + name), name);
-    std::printf("%s: q %.9g (k dh/L %.9g), max rel %.2e, T e_inf %.4f\n", name, c.q.q_mean,
-                c.q.q_expected, c.q.max_rel, c.e_inf);
-    EXPECT_LT(c.q.max_rel, 1e-6) << name;
-    // Pe 5: see PECLET5_PROFILE below
-    if (std::string(name) == "darcy_advection_pe05.json") EXPECT_LT(c.e_inf, 1e-2) << name;
-  }
+TEST(DarcyAdvection, Peclet05FluxIsKDhOverLAndProfileWithin1Percent) {
+  const ColumnRun c = run_column("darcy_advection_pe05.json");
+  std::printf("Pe 0.5: q %.9g (k dh/L %.9g), max rel %.2e, T e_inf %.4f, net inflow %.2e of %.3g\n",
+              c.q.q_mean, c.q.q_expected, c.q.max_rel, c.e_inf, c.net_inflow_m3, c.through_m3);
+  EXPECT_LT(c.q.max_rel, 1e-6);
+  EXPECT_LT(c.e_inf, 1e-2);
+  // incompressible steady flow: what enters at x = 0 leaves at x = L
+  EXPECT_LT(std::abs(c.net_inflow_m3), 1e-6 * c.through_m3);
+}
+
+TEST(DarcyAdvection, Peclet5FluxIsKDhOverL) {
+  // the profile at Pe 5 is casmf verify's row (4 % at dx 0.03 m: not within 1 %, see the docs);
+  // here the flux after 0.2 s
+  const ColumnRun c = run_column("darcy_advection_pe5.json", 0.2);
+  std::printf("Pe 5: q %.9g (k dh/L %.9g), max rel %.2e\n", c.q.q_mean, c.q.q_expected,
+              c.q.max_rel);
+  EXPECT_LT(c.q.max_rel, 1e-6);
+  EXPECT_LT(std::abs(c.net_inflow_m3), 1e-6 * c.through_m3);
 }
 
 TEST(DarcyAdvection, NoneLeavesTheHeatUnadvected) {
