@@ -11,6 +11,7 @@
 #include "casmf/sph/mechanics.hpp"
 #include "casmf/sph/simulation.hpp"
 #include "casmf/sph/verification/profile_reference.hpp"
+#include "casmf/sph/verification/thaw_column_check.hpp"
 #include "cli.hpp"
 #include "sph_figures.hpp"
 
@@ -108,6 +109,60 @@ std::vector<CaseRow> sph_slopes(const std::string& out_dir, bool quick) {
   return rows;
 }
 
+// Thaw consolidation (Morgenstern and Nixon; docs/thaw-mechanism.md section 13.4): the columns
+// at R = 0.3, 1 and 3 (dx 0.1, to X = 3 m; about 3 to 10 minutes each on one thread) run
+// coupled, then the rows F (front within dx of alpha sqrt(t)), U (u at the front within 5 %),
+// P (profile within 5 % of gamma' X), S (settlement within 5 %) at each output time and T (the
+// overburden transferred at thaw within one row of particles). --quick: the 1.2 m column at dx
+// 0.2, R = 1, to X = 1 m (seconds).
+std::vector<CaseRow> sph_thaw_columns(const std::string& out_dir, bool quick) {
+  namespace ver = sph::verification;
+  std::vector<CaseRow> rows;
+  const double alpha = 0.4965;  // the scenes' Neumann thaw coefficient (m/s^0.5, section 7)
+  const std::vector<const char*> names =
+      quick ? std::vector<const char*>{"thaw_consolidation_r1_quick"}
+            : std::vector<const char*>{"thaw_consolidation_r03", "thaw_consolidation_r1",
+                                       "thaw_consolidation_r3"};
+  for (const char* name : names) {
+    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json"));
+    sph::RunOptions ro;
+    ro.progress = false;
+    ro.out_dir = (std::filesystem::path(out_dir) / name).string();
+    const sph::RunResult r = sph::run(*m, ro);
+    const ver::ThawColumnCheck c = ver::check_thaw_column(m->scene, ro.out_dir, alpha);
+    const double R = ver::thaw_column_closed_form(m->scene, alpha).R();
+    auto add = [&](const std::string& what, double e, double tol, bool pass, double secs,
+                   const std::string& note) {
+      CaseRow row;
+      row.name = std::string("sph: ") + name + " " + what;
+      row.error = e;
+      row.tolerance = tol;
+      row.seconds = secs;
+      row.pass = pass && std::isfinite(e);
+      row.note =
+          "R = " + std::to_string(R) + ", dx = " + std::to_string(m->scene.dx) + " m, " + note;
+      rows.push_back(row);
+    };
+    double secs = r.wall_s;
+    for (const ver::ThawSnapshotResult& s : c.snapshots) {
+      const std::string at =
+          "t = " + std::to_string(s.t) + " s (X = " + std::to_string(s.front_ref) + " m)";
+      add("front / dx " + at, std::abs(s.front_error_dx), 1.0, s.front_ok, secs, "");
+      secs = 0.0;
+      add("u(X) rel. " + at, std::abs(s.u_front_error), 0.05, s.u_ok, 0.0,
+          "u " + std::to_string(s.u_front) + " Pa vs " + std::to_string(s.u_front_ref));
+      add("profile / gamma' X " + at, s.profile_error, 0.05, s.profile_ok, 0.0, "");
+      add("settlement rel. " + at, std::abs(s.settlement_error), 0.05, s.settlement_ok, 0.0,
+          std::to_string(s.settlement) + " m vs " + std::to_string(s.settlement_ref));
+    }
+    add("transfer (N/m)", std::abs(c.transfer - c.transfer_ref), c.transfer_tol, c.transfer_ok, 0.0,
+        std::to_string(c.transfers) + " particles, " + std::to_string(c.transfer) + " vs " +
+            std::to_string(c.transfer_ref));
+  }
+  return rows;
+}
+
+const VerifyRegistrar thaw_ver({"sph_thaw_columns", 54, sph_thaw_columns});
 const VerifyRegistrar coupled_ver({"sph_coupled", 52, sph_coupled});
 const ReproduceRegistrar slopes_rep({"sph_slopes", 53, sph_slopes});
 const ReproduceRegistrar coupled_rep({"sph_coupled", 52, sph_coupled});

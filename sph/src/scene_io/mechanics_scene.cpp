@@ -41,12 +41,47 @@ Side side_of(const JsonReader& r) {
   r.fail("side", "expected x_min, x_max, y_min or y_max, got \"" + s + "\"");
 }
 
+// The law thaw-elastic (docs/thaw-mechanism.md section 13.1); the freezing curve it needs is
+// checked by read_mechanical_scene, which sees the heat materials.
+void read_thaw_elastic(const JsonReader& r, MechMaterialSpec& m) {
+  for (const char* k : {"file", "Sr", "plastic", "E_Pa", "nu", "alpha_T_1_K"})
+    if (r.has(k)) r.fail(k, "not allowed with model \"thaw-elastic\"");
+  m.type = MechMaterialSpec::Type::thaw_elastic;
+  if (!r.has("E_frozen_Pa"))
+    r.fail("E_frozen_Pa", "missing: expected Young's modulus of the frozen skeleton (Pa)");
+  m.E_frozen = r.positive("E_frozen_Pa", "Young's modulus of the frozen skeleton (Pa)");
+  m.nu_frozen = r.number("nu_frozen", "Poisson's ratio of the frozen skeleton (-)", 0.3);
+  if (!(m.nu_frozen > -1.0 && m.nu_frozen < 0.5))
+    r.fail("nu_frozen", "expected -1 < nu_frozen < 0.5 (-)");
+  if (!r.has("mv_thawed_1_Pa"))
+    r.fail("mv_thawed_1_Pa", "missing: expected the thawed soil's compressibility mv (1/Pa)");
+  m.mv_thawed = r.positive("mv_thawed_1_Pa", "the thawed soil's compressibility mv (1/Pa)");
+  m.nu_thawed = r.number("nu_thawed", "Poisson's ratio of the thawed skeleton (-)", 0.3);
+  if (!(m.nu_thawed >= 0.0 && m.nu_thawed < 0.5))
+    r.fail("nu_thawed", "expected 0 <= nu_thawed < 0.5 (-)");
+  m.sigma0_thaw = r.number("sigma0_thaw_Pa", "the residual effective stress at thaw (Pa)", 0.0);
+  if (!(m.sigma0_thaw >= 0.0)) r.fail("sigma0_thaw_Pa", "expected >= 0 (Pa)");
+  if (r.has("M")) {
+    m.M_thawed = r.number("M", "the critical-state ratio of the thawed cone (-)");
+    if (!(m.M_thawed > 0.0)) r.fail("M", "expected M > 0 (-)");
+  }
+}
+
 MechMaterialSpec read_mech_material(const JsonReader& r, const std::string& dir) {
-  r.only({"model", "file", "Sr", "E_Pa", "nu", "rho_kg_m3", "alpha_T_1_K", "plastic"});
+  r.only({"model", "file", "Sr", "E_Pa", "nu", "rho_kg_m3", "alpha_T_1_K", "plastic", "E_frozen_Pa",
+          "nu_frozen", "mv_thawed_1_Pa", "nu_thawed", "sigma0_thaw_Pa", "M"});
   MechMaterialSpec m;
-  const std::string model = r.string("model", "\"casm-f\" or \"elastic\"", "casm-f");
+  const std::string model =
+      r.string("model", "\"casm-f\", \"elastic\" or \"thaw-elastic\"", "casm-f");
   m.rho = r.number("rho_kg_m3", "the density (kg/m^3)", 2000.0);
   if (!(m.rho > 0.0)) r.fail("rho_kg_m3", "expected a density > 0 (kg/m^3)");
+  if (model == "thaw-elastic") {
+    read_thaw_elastic(r, m);
+    return m;
+  }
+  for (const char* k :
+       {"E_frozen_Pa", "nu_frozen", "mv_thawed_1_Pa", "nu_thawed", "sigma0_thaw_Pa", "M"})
+    if (r.has(k)) r.fail(k, "allowed only with model \"thaw-elastic\"");
   if (model == "elastic") {
     for (const char* k : {"file", "Sr", "plastic"})
       if (r.has(k)) r.fail(k, "not allowed with model \"elastic\"");
@@ -61,7 +96,7 @@ MechMaterialSpec read_mech_material(const JsonReader& r, const std::string& dir)
     return m;
   }
   if (model != "casm-f")
-    r.fail("model", "expected \"casm-f\" or \"elastic\", got \"" + model + "\"");
+    r.fail("model", "expected \"casm-f\", \"elastic\" or \"thaw-elastic\", got \"" + model + "\"");
   for (const char* k : {"E_Pa", "nu", "alpha_T_1_K"})
     if (r.has(k)) r.fail(k, "not allowed with model \"casm-f\" (the material file gives it)");
   if (!r.has("file")) r.fail("file", "missing: expected a casm-f material file");
@@ -127,6 +162,15 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
     if (it == index.end()) mats.fail(name, "not a material of the scene");
     spec->materials[it->second] = read_mech_material(mats.object(name), s.dir);
     seen[it->second] = true;
+    if (spec->materials[it->second].type == MechMaterialSpec::Type::thaw_elastic) {
+      if (!s.materials[it->second].has_curve)
+        mats.object(name).fail(
+            "model", "\"thaw-elastic\" needs a freezing curve (sfcc) in materials." + name);
+      if (!s.hydraulic)
+        mats.object(name).fail("model",
+                               "\"thaw-elastic\" needs the pore water (\"hydraulic\" in physics): "
+                               "the water takes the overburden at thaw");
+    }
   }
   for (std::size_t i = 0; i < seen.size(); ++i)
     if (!seen[i]) mats.fail(mat_names[i], "missing: every scene material needs a mechanical one");

@@ -34,7 +34,7 @@ class SolidMaterial;
 // ---- scene keys (the "mechanical" object) ----
 
 struct MechMaterialSpec {
-  enum class Type { casmf, elastic };
+  enum class Type { casmf, elastic, thaw_elastic };
   Type type = Type::elastic;
   std::string file;  // casm-f material file
   std::shared_ptr<const CasmfModel> model;
@@ -46,6 +46,12 @@ struct MechMaterialSpec {
   bool plastic = true;
   // casm-f initial-state defaults from the material file
   double p0 = NAN, s0 = NAN, e0 = NAN, OCR = NAN;
+  // thaw-elastic (docs/thaw-mechanism.md section 13.1): Hooke with E_frozen, nu_frozen while
+  // frozen; thawed, the oedometric compressibility mv_thawed (1/Pa) with nu_thawed, the
+  // residual effective stress sigma0_thaw (Pa, compression positive) at the transfer, and the
+  // cone q <= M p' (M NaN: no strength limit)
+  double E_frozen = 0.0, nu_frozen = 0.3, mv_thawed = 0.0, nu_thawed = 0.3;
+  double sigma0_thaw = 0.0, M_thawed = NAN;
 };
 
 struct MechInitialSpec {                // per body

@@ -9,6 +9,8 @@ std::unique_ptr<SolidMaterial> make_solid_material(const MechMaterialSpec& spec)
       return make_elastic_material(spec);
     case MechMaterialSpec::Type::casmf:
       return make_casmf_material(spec);
+    case MechMaterialSpec::Type::thaw_elastic:
+      return make_thaw_elastic_material(spec);
   }
   return nullptr;
 }

@@ -43,9 +43,22 @@ class SolidMaterial {
 
 double pwave_modulus(double E, double nu);
 
+// The thaw state of a thaw-elastic particle (docs/thaw-mechanism.md section 13.1), kept in
+// MaterialState::ev_sp (CASM-F's SI strain, unused by this law; checkpointed with the state):
+// frozen since the start, thawed (after the transfer of the overburden), refrozen.
+enum class ThawState { frozen = 0, thawed = 1, refrozen = 2 };
+inline ThawState thaw_state(const MaterialState& st) {
+  return st.ev_sp > 1.5 ? ThawState::refrozen
+                        : (st.ev_sp > 0.5 ? ThawState::thawed : ThawState::frozen);
+}
+inline void set_thaw_state(MaterialState& st, ThawState t) {
+  st.ev_sp = double(int(t));
+}
+
 // The laws (one file each) and the registry that picks one by the material's type.
 std::unique_ptr<SolidMaterial> make_elastic_material(const MechMaterialSpec& spec);
 std::unique_ptr<SolidMaterial> make_casmf_material(const MechMaterialSpec& spec);
+std::unique_ptr<SolidMaterial> make_thaw_elastic_material(const MechMaterialSpec& spec);
 std::unique_ptr<SolidMaterial> make_solid_material(const MechMaterialSpec& spec);
 
 }  // namespace casmf::sph
