@@ -128,7 +128,19 @@ std::vector<CaseRow> sph_thaw_columns(const std::string& out_dir, bool quick) {
     sph::RunOptions ro;
     ro.progress = false;
     ro.out_dir = (std::filesystem::path(out_dir) / name).string();
-    const sph::RunResult r = sph::run(*m, ro);
+    sph::RunResult r;
+    try {
+      r = sph::run(*m, ro);
+    } catch (const std::exception& e) {  // a run that stops fails its column, not the others
+      CaseRow row;
+      row.name = std::string("sph: ") + name + " the run stopped";
+      row.error = NAN;
+      row.tolerance = NAN;
+      row.pass = false;
+      row.note = e.what();
+      rows.push_back(row);
+      continue;
+    }
     const ver::ThawColumnCheck c = ver::check_thaw_column(m->scene, ro.out_dir, alpha);
     const double R = ver::thaw_column_closed_form(m->scene, alpha).R();
     auto add = [&](const std::string& what, double e, double tol, bool pass, double secs,

@@ -1,6 +1,7 @@
 // The transfer of the overburden at thaw (docs/thaw-mechanism.md section 13.1, item 4): in the
 // macro step whose heat step turns a thaw-elastic particle's predicate from frozen to thawed,
-// after the heat and before the water and the mechanics, the pore water takes the normal stress
+// after the heat (and the undrained split's start, whose moduli it sets to zero on frozen
+// particles) and before the water and the mechanics, the pore water takes the normal stress
 // the ice bond carried on the plane normal to n = e_y, and the thawed skeleton starts at its
 // residual stress:
 //   sigma'_nn = n . sigma' . n,  pl <- sigma'_nn - sigma'_0,  sigma' <- sigma'_0 I,  thawed.
@@ -55,11 +56,26 @@ class ThawTransfer final : public Stage {
     const Particles<2>& P = c.m.P();
     const ThawTransferStats s =
         transfer_at_thaw(l_.F, W.pl, W.frozen, P.V, sigma0_, P.material, P.n_real);
-    if (s.count == 0) return;
+    hold_frozen(P);
     for (std::size_t i = 0; i < P.n_real; ++i) W.pl_prev[i] = W.pl[i];
     l_.pl_to_solid();
     total_.count += s.count;
     total_.overburden_N_m += s.overburden_N_m;
+  }
+  // The frozen soil carries no excess pore pressure: a never-thawed particle holds pl = 0, and
+  // no frozen or refrozen particle takes the undrained split's pressure (its storage, that of
+  // the few percent of liquid water left in the band, would turn the frozen skeleton's small
+  // elastic strains into pressures of 1e13 Pa, which the Shepard filter would carry across
+  // the front).
+  void hold_frozen(const Particles<2>& P) {
+    HydraulicKernel& W = *l_.W;
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      if (std::isnan(sigma0_[std::size_t(P.material[i])])) continue;
+      const ThawState t = thaw_state(l_.F.state[i]);
+      if (t == ThawState::thawed) continue;
+      if (l_.undrained && i < l_.und.size()) l_.und[i] = 0.0;
+      if (t == ThawState::frozen) W.pl[i] = 0.0;
+    }
   }
   void finish(LoopContext& c) override {
     std::ostringstream o;

@@ -53,8 +53,8 @@ StageList make_stages(LoopContext& c) {
     add(L.step, std::move(heat), solid ? &st.t_heat : nullptr);
   }
   if (solid) {
-    if (solid->W && has_thaw_elastic(m.scene)) add(L.step, thaw_transfer_stage(*solid), nullptr);
     if (solid->undrained) add(L.step, undrained_begin_stage(*solid), nullptr);
+    if (solid->W && has_thaw_elastic(m.scene)) add(L.step, thaw_transfer_stage(*solid), nullptr);
     add(L.step, m.scene.coupling->quasi_static ? relaxation_stage(*solid) : substeps_stage(*solid),
         &st.t_mech);
   }
