@@ -21,3 +21,10 @@ target_include_directories(test_thaw_solver PRIVATE ${CMAKE_SOURCE_DIR}/sph/src)
 target_compile_definitions(test_thaw_solver PRIVATE CASMF_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 set_target_properties(test_thaw_solver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(test_thaw_solver DISCOVERY_TIMEOUT 120 TEST_PREFIX "thaw.")
+# Bad input of the law thaw-elastic: exit 3 (the message names the file and the key).
+foreach(bad thaw_elastic_no_mv thaw_elastic_no_sfcc thaw_elastic_nu_half thaw_elastic_with_E)
+  add_test(NAME thaw.bad_input.${bad}
+           COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:casmf_cli>
+                   "-DARGS=sph;${CMAKE_CURRENT_SOURCE_DIR}/bad/${bad}.json;--check" -DEXPECT=3
+                   -P ${CMAKE_SOURCE_DIR}/tests/expect_exit.cmake)
+endforeach()
