@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -88,6 +89,18 @@ std::map<std::string, Command>& bench_targets() {
 }
 BenchRegistrar::BenchRegistrar(Command c) {
   bench_targets()[c.name] = std::move(c);
+}
+
+CaseRow check_row(std::string name, double error, double tolerance, double seconds, bool pass,
+                  std::string note) {
+  CaseRow row;
+  row.name = std::move(name);
+  row.error = error;
+  row.tolerance = tolerance;
+  row.seconds = seconds;
+  row.pass = pass && std::isfinite(error);
+  row.note = std::move(note);
+  return row;
 }
 
 std::vector<Case>& reproduce_cases() {

@@ -68,6 +68,9 @@ struct CaseRow {
   bool pass = true;
   std::string note;
 };
+// A checked row: it passes when `pass` holds and the error is finite (a NaN never passes).
+CaseRow check_row(std::string name, double error, double tolerance, double seconds, bool pass,
+                  std::string note);
 using CaseRunner = std::function<std::vector<CaseRow>(const std::string& out_dir, bool quick)>;
 struct Case {
   std::string name;

@@ -145,15 +145,9 @@ std::vector<CaseRow> sph_thaw_columns(const std::string& out_dir, bool quick) {
     const double R = ver::thaw_column_closed_form(m->scene, alpha).R();
     auto add = [&](const std::string& what, double e, double tol, bool pass, double secs,
                    const std::string& note) {
-      CaseRow row;
-      row.name = std::string("sph: ") + name + " " + what;
-      row.error = e;
-      row.tolerance = tol;
-      row.seconds = secs;
-      row.pass = pass && std::isfinite(e);
-      row.note =
-          "R = " + std::to_string(R) + ", dx = " + std::to_string(m->scene.dx) + " m, " + note;
-      rows.push_back(row);
+      rows.push_back(check_row(
+          std::string("sph: ") + name + " " + what, e, tol, secs, pass,
+          "R = " + std::to_string(R) + ", dx = " + std::to_string(m->scene.dx) + " m, " + note));
     };
     double secs = r.wall_s;
     for (const ver::ThawSnapshotResult& s : c.snapshots) {

@@ -23,14 +23,8 @@ std::vector<CaseRow> sph_darcy(const std::string& out_dir, bool) {
     const sph::DarcyColumnError q = sph::darcy_column_error(*m);
     auto add = [&](const std::string& what, double e, double tol, double secs,
                    const std::string& note) {
-      CaseRow row;
-      row.name = std::string("sph: ") + name + " " + what;
-      row.error = e;
-      row.tolerance = tol;
-      row.seconds = secs;
-      row.pass = e < tol;  // NaN fails
-      row.note = note;
-      rows.push_back(row);
+      rows.push_back(
+          check_row(std::string("sph: ") + name + " " + what, e, tol, secs, e < tol, note));
     };
     add("q / (k dh/L)", q.max_rel, 1e-6, r.wall_s,
         "max over particles of |q - k dh/L| / (k dh/L), k dh/L = " + std::to_string(q.q_expected) +
