@@ -8,7 +8,10 @@ HydraulicKernel::HydraulicKernel(Particles<2>& P, const NeighbourList& L, const 
                                  const CubicSpline<2>& K, const std::vector<HeatMaterial>& mats,
                                  const HydraulicSpec& spec, std::vector<std::uint8_t> mirror_mode,
                                  std::vector<double> drained_pl, std::vector<std::uint8_t> ponding)
-    : P_(P),
+    : pl(P.pl),
+      k(P.k),
+      frozen(P.frozen),
+      P_(P),
       L_(L),
       G_(G),
       K_(K),
@@ -18,9 +21,7 @@ HydraulicKernel::HydraulicKernel(Particles<2>& P, const NeighbourList& L, const 
       ponding_(std::move(ponding)),
       drained_pl_(std::move(drained_pl)) {
   const std::size_t N = P.size();
-  pl.assign(N, 0.0);
-  k.assign(N, 0.0);
-  frozen.assign(N, 0);
+  P.allocate_hydraulic();
   fixed.assign(N, 0);
   Sr_.assign(N, 1.0);
   phase_rate.assign(P.n_real, 0.0);

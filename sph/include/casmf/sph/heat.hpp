@@ -46,11 +46,16 @@ class HeatKernel {
   HeatKernel(Particles<D>& P, const NeighbourList& L, const PairGeometry<D>& G,
              const std::vector<HeatMaterial>& mats, HeatOptions<D> opt,
              std::vector<HeatSource> sources)
-      : P_(P), L_(L), G_(G), mats_(mats), o_(opt), src_(std::move(sources)) {
-    const std::size_t N = P.size();
-    C_eff.assign(N, 0.0);
-    C_app.assign(N, 0.0);
-    Sr.assign(N, 1.0);
+      : C_eff(P.C_eff),
+        C_app(P.C_app),
+        Sr(P.Sr),
+        P_(P),
+        L_(L),
+        G_(G),
+        mats_(mats),
+        o_(opt),
+        src_(std::move(sources)) {
+    P.allocate_heat_properties();
     grad.assign(D * L.rows(), 0.0);
   }
   const HeatOptions<D>& options() const { return o_; }
@@ -140,7 +145,8 @@ class HeatKernel {
     }
   }
 
-  std::vector<double> C_eff, C_app, Sr;
+  // the store's heat-property block (Particles::C_eff, C_app, Sr), borrowed
+  std::vector<double>&C_eff, &C_app, &Sr;
   std::vector<double> grad;  // corrected temperature gradient of each row (with stabilise)
 
  private:

@@ -67,8 +67,12 @@ class HydraulicKernel {
 
   std::vector<double> q_darcy;  // 2 per real particle, m/s (filled by darcy_flux)
 
-  std::vector<double> pl, pl_prev, pl_init, k;  // Pa, Pa, Pa, m/s
-  std::vector<std::uint8_t> frozen, fixed;
+  // the store's hydraulic block (Particles::pl, k, frozen), borrowed
+  std::vector<double>& pl;               // Pa
+  std::vector<double>& k;                // m/s
+  std::vector<std::uint8_t>& frozen;     // T < Tf - dT_tol
+  std::vector<double> pl_prev, pl_init;  // Pa: the last step's and the initial pressures
+  std::vector<std::uint8_t> fixed;
   std::vector<double> phase_rate;  // per real particle, 1/s
   const double* div_vs = nullptr;  // per real particle, 1/s (mechanics); null: rigid
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m

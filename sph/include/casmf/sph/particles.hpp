@@ -1,6 +1,8 @@
-// Particles as a structure of arrays. Geometry is always present; physics fields are allocated
-// only when a scene activates the physics that needs them (allocate_thermal, later hydraulic
-// and mechanical), so memory follows the scene.
+// Particles as a structure of arrays: the one store of per-particle state of the heat/water set.
+// Geometry is always present; physics fields come in blocks allocated only when a scene
+// activates the physics that needs them (allocate_thermal; the heat kernel's material
+// properties, allocate_heat_properties; the pore water's, allocate_hydraulic), so memory follows
+// the scene. The kernels borrow these blocks and own no particle state (docs/sph-map.md).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -32,6 +34,15 @@ struct Particles {
   // prescribed-temperature plane T_b the image is antisymmetric, -1 and 2 T_b (second order)
   std::vector<std::int8_t> mirror_sign;
   std::vector<double> mirror_offset;
+
+  // heat properties at T (the heat kernel's properties() evaluates them on every particle)
+  std::vector<double> C_eff, C_app;  // effective and apparent heat capacity, J/m^3/K
+  std::vector<double> Sr;            // liquid saturation, -
+
+  // hydraulic fields (the pore-water kernel updates them)
+  std::vector<double> pl;            // pore-water pressure, Pa
+  std::vector<double> k;             // hydraulic conductivity, m/s
+  std::vector<std::uint8_t> frozen;  // 1: T < Tf - dT_tol (the one frozen/thawed predicate)
 
   std::size_t size() const { return V.size(); }
   std::size_t n_real = 0;  // real particles come first: indices [0, n_real)
@@ -65,7 +76,20 @@ struct Particles {
     mirror_offset.assign(size(), 0.0);
   }
   bool thermal() const { return thermal_; }
-  // Bytes held per particle by the arrays above (capacity ignored).
+  // Blocks sized to the particles present; allocated by the kernel that evaluates them, after
+  // the last particle is added.
+  void allocate_heat_properties() {
+    C_eff.assign(size(), 0.0);
+    C_app.assign(size(), 0.0);
+    Sr.assign(size(), 1.0);
+  }
+  void allocate_hydraulic() {
+    pl.assign(size(), 0.0);
+    k.assign(size(), 0.0);
+    frozen.assign(size(), 0);
+  }
+  // Bytes held per particle by the geometry and thermal-state arrays (capacity ignored; the
+  // property and hydraulic blocks are not counted, as before they moved here).
   double bytes_per_particle() const {
     double b = D * 8.0 + 8.0 + 1.0 + 4.0 + 4.0;
     if (thermal_) b += 8.0 + 8.0 + 1.0 + 1.0 + 8.0;
