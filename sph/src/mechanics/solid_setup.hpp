@@ -1,5 +1,6 @@
 // The solid's extra particles and initial fields (internal to casmf_sph; solid_setup.cpp).
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "casmf/sph/mechanics.hpp"
@@ -13,7 +14,10 @@ void add_solid_particles(Particles<2>& P, MechFields& F, std::vector<int>& body,
                          const MechanicalSpec& spec);
 // Mass, density, velocity (driven gradients included), suction, stress and CASM-F state of
 // every particle.
+// Every law's initial state and suction through the SolidMaterial interface (laws: by the
+// scene's material index).
 void initial_solid_fields(const Particles<2>& P, MechFields& F, const std::vector<int>& body,
-                          const Scene& s, const MechanicalSpec& spec);
+                          const Scene& s, const MechanicalSpec& spec,
+                          const std::vector<std::unique_ptr<SolidMaterial>>& laws);
 
 }  // namespace casmf::sph

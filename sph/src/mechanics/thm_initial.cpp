@@ -11,6 +11,7 @@
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/boundary.hpp"
 #include "casmf/sph/mechanics.hpp"
+#include "mechanics/materials/solid_material.hpp"
 #include "time/integrators.hpp"
 
 namespace casmf::sph {
@@ -26,18 +27,18 @@ long prepare_coupled_initial_state(Model& m) {
   if (m.scene.thermal && m.scene.free_surface)
     for (std::size_t i = 0; i < P.n_real; ++i) {
       if (!P.fixed_T[i]) continue;
-      const MechMaterialSpec& mm = ms.materials[Q.material[i]];
-      if (mm.type != MechMaterialSpec::Type::casmf) continue;
+      const SolidMaterial& law = mech.law(Q.material[i]);
+      if (!law.suction_follows_T()) continue;
       surface.push_back(i);
-      F.si[i] = mm.model->suction(kZeroCelsius + initial_T_C(m.scene, P.x[0][i], P.x[1][i]));
-      F.Sr[i] = mm.model->saturation(F.si[i]);
+      F.si[i] = law.suction(kZeroCelsius + initial_T_C(m.scene, P.x[0][i], P.x[1][i]));
+      F.Sr[i] = law.saturation(F.si[i]);
     }
   if (!surface.empty()) mech.copy_partner_stress();
   const long steps = mech.gravity_loading();
   for (std::size_t i : surface) {
-    const MechMaterialSpec& mm = ms.materials[Q.material[i]];
-    F.si[i] = mm.model->suction(P.T[i]);
-    F.Sr[i] = mm.model->saturation(F.si[i]);
+    const SolidMaterial& law = mech.law(Q.material[i]);
+    F.si[i] = law.suction(P.T[i]);
+    F.Sr[i] = law.saturation(F.si[i]);
   }
   if (!surface.empty()) mech.copy_partner_stress();
   if (ms.loading_p0_reset)

@@ -200,6 +200,8 @@ class Mechanics {
   std::size_t p0_reset_count() const { return p0_reset_; }
   // the body index of every particle (real particles by the polygon or box that holds them)
   const std::vector<int>& body() const { return body_; }
+  // the constitutive law of a scene material (mechanics/materials/solid_material.hpp)
+  const SolidMaterial& law(int material) const;
   // Walls take the stress, pl, Sr and density of their partners (call after writing pl or the
   // stresses from outside).
   void copy_partner_stress();

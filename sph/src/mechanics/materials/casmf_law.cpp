@@ -30,7 +30,8 @@ std::string describe(const MaterialState& st, const StepInput& in) {
 
 class CasmfMaterial final : public SolidMaterial {
  public:
-  explicit CasmfMaterial(const MechMaterialSpec& s) : model_(s.model), plastic_(s.plastic) {
+  explicit CasmfMaterial(const MechMaterialSpec& s)
+      : model_(s.model), plastic_(s.plastic), p0_(s.p0), s0_(s.s0), e0_(s.e0), OCR_(s.OCR) {
     if (!model_)
       throw std::invalid_argument("casm-f material \"" + s.file + "\": no model was read");
   }
@@ -40,6 +41,28 @@ class CasmfMaterial final : public SolidMaterial {
     in.si_n = in.si_np1 = si;
     const StepResult r = model_->integrate(st, in);
     return std::max(r.tangent(0, 0), r.tangent(1, 1));
+  }
+  bool suction_follows_T() const override { return true; }
+  double suction(double T) const override { return model_->suction(T); }
+  double saturation(double si) const override { return model_->saturation(si); }
+  bool initial_state(MaterialState& st, const Vec6& sig, const MechInitialSpec& I,
+                     double si) const override {
+    const double p0 = !std::isnan(I.p0) ? I.p0 : !std::isnan(p0_) ? p0_ : OCR_ * I.p_star;
+    const double s0 = std::max(!std::isnan(I.s0) ? I.s0 : s0_, si);
+    const double e0 = !std::isnan(I.e0) ? I.e0 : e0_;
+    if (std::isnan(p0) || std::isnan(s0) || std::isnan(e0)) return false;
+    st = model_->initial_state(sig, p0, s0, e0, si);
+    return true;
+  }
+  bool reset_p0(MaterialState& st, double si, double OCR, double p0_min,
+                bool& outside) const override {
+    if (!plastic_) return false;
+    st.p0 = OCR * std::max(mean_pressure(st.sig), p0_min);
+    st.s0 = std::max(st.s0, si);
+    const double R = model_->ratio_through(st.sig, st.p0, si);
+    outside = !(R <= 1.0);
+    st.R = std::isfinite(R) ? std::min(R, 1.0) : 1.0;
+    return true;
   }
   SolidStepOut integrate(MaterialState& st, const SolidStepIn& s) const override {
     StepInput in;
@@ -80,6 +103,7 @@ class CasmfMaterial final : public SolidMaterial {
  private:
   std::shared_ptr<const CasmfModel> model_;
   const bool plastic_;
+  const double p0_, s0_, e0_, OCR_;  // the initial-state defaults of the material file
 };
 
 }  // namespace

@@ -39,6 +39,26 @@ class SolidMaterial {
   virtual double constant_modulus() const { return 0.0; }
   // One step: st is updated in place unless the status is failed.
   virtual SolidStepOut integrate(MaterialState& st, const SolidStepIn& in) const = 0;
+  // Thermal scenes: true when the law takes its suction from the temperature (suction(T), K to
+  // Pa); otherwise the suction stays the body's prescribed one.
+  virtual bool suction_follows_T() const { return false; }
+  virtual double suction(double /*T*/) const { return 0.0; }
+  // The liquid saturation at the suction si (Pa); 1 for a law without a retention curve.
+  virtual double saturation(double /*si*/) const { return 1.0; }
+  // The initial state at the stress sig and suction si (Pa), with the body's overrides I; false
+  // when the law needs initial values that neither I nor the material file gives.
+  virtual bool initial_state(MaterialState& st, const Vec6& sig, const MechInitialSpec& /*I*/,
+                             double /*si*/) const {
+    st.sig = sig;
+    return true;
+  }
+  // The gravity stage's end (mechanical.loading.p0_reset): p0* = OCR max(p*, p0_min), s0 raised
+  // to si, R through the stress (clipped to 1; outside set when it was beyond). False: the law
+  // has no such reset and st is unchanged.
+  virtual bool reset_p0(MaterialState& /*st*/, double /*si*/, double /*OCR*/, double /*p0_min*/,
+                        bool& /*outside*/) const {
+    return false;
+  }
 };
 
 double pwave_modulus(double E, double nu);
