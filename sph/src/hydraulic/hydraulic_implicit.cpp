@@ -43,6 +43,20 @@ void HydraulicKernel::end_undrained(const std::vector<double>& p_star) {
   split_ = true;
 }
 
+namespace {
+
+// Held rows scaled like the free ones (by the mean free diagonal), so that their values do not
+// set |b|.
+void scale_held_rows(std::vector<Eigen::Triplet<double>>& trip,
+                     const std::vector<std::size_t>& held, Eigen::VectorXd& b, double dscale) {
+  for (std::size_t r = 0; r < held.size(); ++r) {
+    trip[held[r]] = Eigen::Triplet<double>(trip[held[r]].row(), trip[held[r]].col(), dscale);
+    b[trip[held[r]].row()] *= dscale;
+  }
+}
+
+}  // namespace
+
 void HydraulicKernel::implicit_step(double dt) {
   const std::size_t n = P_.n_real;
   const double gw = s_.gamma_w(), gh = s_.head_gamma();
@@ -103,12 +117,7 @@ void HydraulicKernel::implicit_step(double dt) {
     diag_sum += diag;
     ++free_rows;
   }
-  // held rows scaled like the free ones, so that their values do not set |b|
-  const double dscale = free_rows > 0 ? diag_sum / double(free_rows) : 1.0;
-  for (std::size_t r = 0; r < held.size(); ++r) {
-    trip[held[r]] = Eigen::Triplet<double>(trip[held[r]].row(), trip[held[r]].col(), dscale);
-    b[trip[held[r]].row()] *= dscale;
-  }
+  scale_held_rows(trip, held, b, free_rows > 0 ? diag_sum / double(free_rows) : 1.0);
   SpMat Amat(nn, nn);
   Amat.setFromTriplets(trip.begin(), trip.end());
   Amat.makeCompressed();
@@ -122,7 +131,17 @@ void HydraulicKernel::implicit_step(double dt) {
   pl_prev = pl;
   for (std::size_t i = 0; i < n; ++i) pl[i] = x[std::int64_t(i)];
   apply_mirrors(pl);
-  // drained inflow with the new pressures (the same pair terms the solve balanced), and storage
+  book_implicit(dt, C, p_old);
+  split_ = false;
+  ++sweeps_done;
+}
+
+// The drained inflow with the new pressures (the same pair terms the solve balanced), and the
+// storage C (p^{n+1} - p^n).
+void HydraulicKernel::book_implicit(double dt, const std::vector<double>& C,
+                                    const std::vector<double>& p_old) {
+  const std::size_t n = P_.n_real;
+  const double gw = s_.gamma_w(), gh = s_.head_gamma();
   double inflow = 0.0, stored = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (fixed[i]) continue;
@@ -133,8 +152,6 @@ void HydraulicKernel::implicit_step(double dt) {
   }
   inflow_volume += inflow;
   stored_volume += stored;
-  split_ = false;
-  ++sweeps_done;
 }
 
 }  // namespace casmf::sph

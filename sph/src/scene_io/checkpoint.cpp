@@ -221,129 +221,155 @@ void CheckpointWriter::write(const std::string& path) const {
 // ---------------------------------------------------------------------------------------------
 // Reader
 
+namespace {
+
+std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path, "", "is a directory, not a checkpoint");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot open the checkpoint");
+  f.seekg(0, std::ios::end);
+  const std::streamoff size = f.tellg();
+  if (size < 0) throw InputError(path, "", "cannot read the checkpoint");
+  f.seekg(0, std::ios::beg);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (size > 0) f.read(bytes.data(), size);
+  if (!f) throw InputError(path, "", "reading the checkpoint failed");
+  return bytes;
+}
+
+// Magic and version first: a file that is not a checkpoint, or of another format version,
+// says so rather than failing the checksum.
+void check_magic(const std::string& path, const std::string& bytes) {
+  constexpr std::size_t kMagic = sizeof(kCheckpointMagic);
+  const std::size_t size = bytes.size();
+  if (size < kMagic) {
+    if (size > 0 && std::memcmp(bytes.data(), kCheckpointMagic, size) == 0) {
+      throw InputError(path, "",
+                       "truncated in the magic (the file has " + std::to_string(size) + " bytes)");
+    }
+    if (size == 0) throw InputError(path, "", "empty file (truncated?), not a casmf checkpoint");
+    throw InputError(path, "", "not a casmf checkpoint (bad magic)");
+  }
+  if (std::memcmp(bytes.data(), kCheckpointMagic, kMagic) != 0) {
+    throw InputError(path, "", "not a casmf checkpoint (bad magic)");
+  }
+}
+
+// A read position in the file's bytes with the two ways a structure can fail.
+struct ByteCursor {
+  const std::string& path;
+  const std::string& bytes;
+  std::size_t pos = sizeof(kCheckpointMagic);
+  std::size_t size() const { return bytes.size(); }
+  // Truncation: the structure asks for more bytes than the file has.
+  void need(std::uint64_t n, const std::string& where) const {
+    if (n > size() - pos) {
+      throw InputError(path, "",
+                       "truncated " + where + " (the file has " + std::to_string(size()) +
+                           " bytes, " + std::to_string(size() - pos) + " left at offset " +
+                           std::to_string(pos) + ", " + std::to_string(n) + " needed)");
+    }
+  }
+  // A structure that is inconsistent without running out of bytes: corruption unless the
+  // checksum over the whole file holds (then the writer is at fault, and the message says what).
+  [[noreturn]] void inconsistent(const std::string& what) const {
+    const std::size_t n = size();
+    const bool sum_ok =
+        n >= sizeof(kCheckpointMagic) + kChecksumBytes &&
+        fnv1a64(bytes.data(), n - kChecksumBytes) == load<std::uint64_t>(bytes, n - 8);
+    if (!sum_ok) throw InputError(path, "", "checksum mismatch, the file is corrupt");
+    throw InputError(path, "", what);
+  }
+  template <class T>
+  T take(std::uint64_t n_bytes, const std::string& where) {
+    need(n_bytes, where);
+    const T v = load<T>(bytes, pos);
+    pos += sizeof(T);
+    return v;
+  }
+};
+
+struct RawRecord {
+  std::string name;
+  CheckpointType type;
+  std::uint64_t count;
+  std::size_t offset;
+};
+
+// Record i of n: its name, type and count, checked; the cursor moves past its values.
+RawRecord read_record(ByteCursor& c, std::uint64_t i, std::uint64_t n_records) {
+  const std::string ordinal = "#" + std::to_string(i + 1) + " of " + std::to_string(n_records);
+  const std::uint32_t name_bytes =
+      c.take<std::uint32_t>(4, "at record " + ordinal + ", in its name length");
+  c.need(name_bytes, "at record " + ordinal + ", in its name");
+  RawRecord r;
+  r.name.assign(c.bytes.data() + c.pos, name_bytes);
+  c.pos += name_bytes;
+  const std::string quoted = "'" + r.name + "'";
+  c.need(1 + 8, "at record " + quoted + ", in its type and count");
+  const auto tag = static_cast<std::uint8_t>(c.bytes[c.pos]);
+  c.pos += 1;
+  r.count = c.take<std::uint64_t>(8, "at record " + quoted + ", in its type and count");
+  if (r.name.empty()) c.inconsistent("record " + ordinal + " has an empty name");
+  if (!known_type(tag)) {
+    c.inconsistent("record " + quoted + " has an unknown type tag " + std::to_string(tag));
+  }
+  r.type = static_cast<CheckpointType>(tag);
+  if ((r.type == CheckpointType::scalar_f64 || r.type == CheckpointType::scalar_i64) &&
+      r.count != 1) {
+    c.inconsistent("scalar record " + quoted + " has " + std::to_string(r.count) + " values");
+  }
+  const std::size_t esize = element_size(r.type), size = c.size(), pos = c.pos;
+  if (r.count > (size - pos) / esize) {  // checked before r.count * esize can overflow
+    throw InputError(c.path, "",
+                     "truncated at record " + quoted + " (" + describe(r.type, r.count) +
+                         "; only " + std::to_string(size - pos) + " bytes left at offset " +
+                         std::to_string(pos) + " of " + std::to_string(size) + ")");
+  }
+  r.offset = pos;
+  c.pos += static_cast<std::size_t>(r.count * esize);
+  return r;
+}
+
+}  // namespace
+
 CheckpointReader::CheckpointReader(std::string path) : path_(std::move(path)) {
   if constexpr (!kLittleEndianHost) {
     throw InputError(path_, "",
                      "cannot read a checkpoint on a big-endian host (the format is little-endian "
                      "and this build does not byte-swap)");
   }
-  std::error_code ec;
-  if (fs::is_directory(path_, ec)) throw InputError(path_, "", "is a directory, not a checkpoint");
-  {
-    std::ifstream f(path_, std::ios::binary);
-    if (!f) throw InputError(path_, "", "cannot open the checkpoint");
-    f.seekg(0, std::ios::end);
-    const std::streamoff size = f.tellg();
-    if (size < 0) throw InputError(path_, "", "cannot read the checkpoint");
-    f.seekg(0, std::ios::beg);
-    bytes_.resize(static_cast<std::size_t>(size));
-    if (size > 0) f.read(bytes_.data(), size);
-    if (!f) throw InputError(path_, "", "reading the checkpoint failed");
-  }
-  const std::size_t size = bytes_.size();
-
-  // Magic and version first: a file that is not a checkpoint, or of another format version,
-  // says so rather than failing the checksum.
-  constexpr std::size_t kMagic = sizeof(kCheckpointMagic);
-  if (size < kMagic) {
-    if (size > 0 && std::memcmp(bytes_.data(), kCheckpointMagic, size) == 0) {
-      throw InputError(path_, "",
-                       "truncated in the magic (the file has " + std::to_string(size) + " bytes)");
-    }
-    if (size == 0) throw InputError(path_, "", "empty file (truncated?), not a casmf checkpoint");
-    throw InputError(path_, "", "not a casmf checkpoint (bad magic)");
-  }
-  if (std::memcmp(bytes_.data(), kCheckpointMagic, kMagic) != 0) {
-    throw InputError(path_, "", "not a casmf checkpoint (bad magic)");
-  }
-  std::size_t pos = kMagic;
-
-  // Truncation: the structure asks for more bytes than the file has.
-  auto need = [&](std::uint64_t n, const std::string& where) {
-    if (n > size - pos) {
-      throw InputError(path_, "",
-                       "truncated " + where + " (the file has " + std::to_string(size) +
-                           " bytes, " + std::to_string(size - pos) + " left at offset " +
-                           std::to_string(pos) + ", " + std::to_string(n) + " needed)");
-    }
-  };
-  // A structure that is inconsistent without running out of bytes: corruption unless the
-  // checksum over the whole file holds (then the writer is at fault, and the message says what).
-  auto inconsistent = [&](const std::string& what) {
-    const bool sum_ok =
-        size >= kMagic + kChecksumBytes &&
-        fnv1a64(bytes_.data(), size - kChecksumBytes) == load<std::uint64_t>(bytes_, size - 8);
-    if (!sum_ok) throw InputError(path_, "", "checksum mismatch, the file is corrupt");
-    throw InputError(path_, "", what);
-  };
-
-  need(4, "in the format version");
-  version_ = load<std::uint32_t>(bytes_, pos);
-  pos += 4;
+  bytes_ = read_whole_file(path_);
+  check_magic(path_, bytes_);
+  ByteCursor c{path_, bytes_};
+  version_ = c.take<std::uint32_t>(4, "in the format version");
   if (version_ != kCheckpointFormatVersion) {
     throw InputError(path_, "",
                      "checkpoint format version " + std::to_string(version_) +
                          ", this build reads version " + std::to_string(kCheckpointFormatVersion));
   }
+  const std::uint64_t header_bytes = c.take<std::uint64_t>(8, "in the header length");
+  c.need(header_bytes, "in the header");
+  const std::size_t header_pos = c.pos;
+  c.pos += static_cast<std::size_t>(header_bytes);
 
-  need(8, "in the header length");
-  const std::uint64_t header_bytes = load<std::uint64_t>(bytes_, pos);
-  pos += 8;
-  need(header_bytes, "in the header");
-  const std::size_t header_pos = pos;
-  pos += static_cast<std::size_t>(header_bytes);
-
-  need(8, "in the record count");
-  const std::uint64_t n_records = load<std::uint64_t>(bytes_, pos);
-  pos += 8;
+  const std::uint64_t n_records = c.take<std::uint64_t>(8, "in the record count");
   // Each record takes at least 13 bytes, so a count beyond that is not worth reserving for.
-  if (n_records <= (size - pos) / 13) records_.reserve(static_cast<std::size_t>(n_records));
-
+  if (n_records <= (c.size() - c.pos) / 13) records_.reserve(static_cast<std::size_t>(n_records));
   for (std::uint64_t i = 0; i < n_records; ++i) {
-    const std::string ordinal = "#" + std::to_string(i + 1) + " of " + std::to_string(n_records);
-    need(4, "at record " + ordinal + ", in its name length");
-    const std::uint32_t name_bytes = load<std::uint32_t>(bytes_, pos);
-    pos += 4;
-    need(name_bytes, "at record " + ordinal + ", in its name");
-    Record r;
-    r.name.assign(bytes_.data() + pos, name_bytes);
-    pos += name_bytes;
-    const std::string quoted = "'" + r.name + "'";
-    need(1 + 8, "at record " + quoted + ", in its type and count");
-    const auto tag = static_cast<std::uint8_t>(bytes_[pos]);
-    pos += 1;
-    r.count = load<std::uint64_t>(bytes_, pos);
-    pos += 8;
-    if (r.name.empty()) inconsistent("record " + ordinal + " has an empty name");
-    if (!known_type(tag)) {
-      inconsistent("record " + quoted + " has an unknown type tag " + std::to_string(tag));
-    }
-    r.type = static_cast<CheckpointType>(tag);
-    if ((r.type == CheckpointType::scalar_f64 || r.type == CheckpointType::scalar_i64) &&
-        r.count != 1) {
-      inconsistent("scalar record " + quoted + " has " + std::to_string(r.count) + " values");
-    }
-    const std::size_t esize = element_size(r.type);
-    if (r.count > (size - pos) / esize) {  // checked before r.count * esize can overflow
-      throw InputError(path_, "",
-                       "truncated at record " + quoted + " (" + describe(r.type, r.count) +
-                           "; only " + std::to_string(size - pos) + " bytes left at offset " +
-                           std::to_string(pos) + " of " + std::to_string(size) + ")");
-    }
-    const std::uint64_t value_bytes = r.count * esize;
-    r.offset = pos;
-    pos += static_cast<std::size_t>(value_bytes);
-    if (index_.count(r.name) != 0) inconsistent("record " + quoted + " appears twice");
+    RawRecord r = read_record(c, i, n_records);
+    if (index_.count(r.name) != 0) c.inconsistent("record '" + r.name + "' appears twice");
     index_.emplace(r.name, records_.size());
-    records_.push_back(std::move(r));
+    records_.push_back(Record{std::move(r.name), r.type, r.count, r.offset});
   }
 
-  need(kChecksumBytes, "in the trailing checksum");
-  const std::uint64_t stored = load<std::uint64_t>(bytes_, pos);
-  const std::uint64_t computed = fnv1a64(bytes_.data(), pos);
-  if (size - pos != kChecksumBytes) {
-    inconsistent(std::to_string(size - pos - kChecksumBytes) +
-                 " unexpected bytes after the checksum");
+  c.need(kChecksumBytes, "in the trailing checksum");
+  const std::uint64_t stored = load<std::uint64_t>(bytes_, c.pos);
+  const std::uint64_t computed = fnv1a64(bytes_.data(), c.pos);
+  if (c.size() - c.pos != kChecksumBytes) {
+    c.inconsistent(std::to_string(c.size() - c.pos - kChecksumBytes) +
+                   " unexpected bytes after the checksum");
   }
   if (stored != computed) throw InputError(path_, "", "checksum mismatch, the file is corrupt");
 

@@ -140,29 +140,24 @@ void mechanical_materials(const JsonReader& scene, Scene& s, std::map<std::strin
   }
 }
 
-std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
-    const JsonReader& scene, const Scene& s, const std::map<std::string, int>& index) {
-  const JsonReader r = scene.object("mechanical");
-  r.only({"materials", "initial", "gravity_m_s2", "artificial_viscosity", "artificial_stress",
-          "damping", "gravity_loading", "cfl", "jaumann", "neighbour_skin_over_dx", "walls",
-          "driven", "surcharge"});
-  auto spec = std::make_shared<MechanicalSpec>();
-  std::vector<std::string> mat_names(index.size()), body_names;
-  for (const auto& [n, i] : index) mat_names[i] = n;
-  for (const BodySpec& b : s.bodies) body_names.push_back(b.name);
+namespace {
 
+// The mechanical material of every scene material, by the scene's material index.
+void read_mech_materials(const JsonReader& r, const Scene& s,
+                         const std::map<std::string, int>& index,
+                         const std::vector<std::string>& mat_names, MechanicalSpec& spec) {
   // materials, by the scene's material index
   if (!r.has("materials")) r.fail("materials", "missing: expected the materials object");
   const JsonReader mats = r.object("materials");
-  spec->materials.resize(mat_names.size());
+  spec.materials.resize(mat_names.size());
   std::vector<bool> seen(mat_names.size(), false);
   for (const auto& [name, v] : mats.json().items()) {
     (void)v;
     const auto it = index.find(name);
     if (it == index.end()) mats.fail(name, "not a material of the scene");
-    spec->materials[it->second] = read_mech_material(mats.object(name), s.dir);
+    spec.materials[it->second] = read_mech_material(mats.object(name), s.dir);
     seen[it->second] = true;
-    if (spec->materials[it->second].type == MechMaterialSpec::Type::thaw_elastic) {
+    if (spec.materials[it->second].type == MechMaterialSpec::Type::thaw_elastic) {
       if (!s.materials[it->second].has_curve)
         mats.object(name).fail(
             "model", "\"thaw-elastic\" needs a freezing curve (sfcc) in materials." + name);
@@ -174,9 +169,13 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
   }
   for (std::size_t i = 0; i < seen.size(); ++i)
     if (!seen[i]) mats.fail(mat_names[i], "missing: every scene material needs a mechanical one");
+}
 
+// The initial state per body (absent: stress free).
+void read_mech_initial(const JsonReader& r, const Scene& s,
+                       const std::vector<std::string>& body_names, MechanicalSpec& spec) {
   // initial state per body (absent: stress free)
-  spec->initial.resize(s.bodies.size());
+  spec.initial.resize(s.bodies.size());
   if (r.has("initial")) {
     const JsonReader in = r.object("initial");
     for (const auto& [name, v] : in.json().items()) {
@@ -187,7 +186,7 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
       if (b < 0) in.fail(name, "not a body of the scene");
       const JsonReader e = in.object(name);
       e.only({"p_star_Pa", "si_Pa", "p0_Pa", "s0_Pa", "e0", "velocity_m_s"});
-      MechInitialSpec& I = spec->initial[b];
+      MechInitialSpec& I = spec.initial[b];
       I.p_star = e.number("p_star_Pa", "the isotropic confinement p* (Pa, compression +)", 0.0);
       I.si = e.number("si_Pa", "the suction (Pa)", 0.0);
       if (!(I.si >= 0.0)) e.fail("si_Pa", "expected a suction >= 0 (Pa)");
@@ -195,84 +194,92 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
       I.s0 = e.number("s0_Pa", "the SI threshold s0 (Pa)", NAN);
       I.e0 = e.number("e0", "the void ratio (-)", NAN);
       I.v = pair_of(e, "velocity_m_s", "the initial velocity [vx, vy] (m/s)", {0.0, 0.0});
-      const auto& mm = spec->materials[s.bodies[b].material];
+      const auto& mm = spec.materials[s.bodies[b].material];
       if (mm.type == MechMaterialSpec::Type::casmf && !(I.p_star > 0.0))
         e.fail("p_star_Pa", "a casm-f body needs a confinement p* > 0 (Pa)");
     }
   }
   for (std::size_t b = 0; b < s.bodies.size(); ++b)
-    if (spec->materials[s.bodies[b].material].type == MechMaterialSpec::Type::casmf &&
-        !(spec->initial[b].p_star > 0.0))
+    if (spec.materials[s.bodies[b].material].type == MechMaterialSpec::Type::casmf &&
+        !(spec.initial[b].p_star > 0.0))
       r.fail("initial", "body \"" + body_names[b] + "\" is casm-f: give its p_star_Pa (> 0)");
+}
 
-  spec->gravity = pair_of(r, "gravity_m_s2", "the gravity [gx, gy] (m/s^2)", {0.0, 0.0});
+// The artificial viscosity and the artificial stress.
+void read_artificial_terms(const JsonReader& r, MechanicalSpec& spec) {
   if (r.has("artificial_viscosity")) {
     const JsonReader a = r.object("artificial_viscosity");
     a.only({"alpha", "beta"});
-    spec->alpha_visc = a.number("alpha", "Monaghan's alpha (-)", 0.1);
-    spec->beta_visc = a.number("beta", "Monaghan's beta (-)", 0.0);
-    if (!(spec->alpha_visc >= 0.0)) a.fail("alpha", "expected >= 0 (-)");
-    if (!(spec->beta_visc >= 0.0)) a.fail("beta", "expected >= 0 (-)");
+    spec.alpha_visc = a.number("alpha", "Monaghan's alpha (-)", 0.1);
+    spec.beta_visc = a.number("beta", "Monaghan's beta (-)", 0.0);
+    if (!(spec.alpha_visc >= 0.0)) a.fail("alpha", "expected >= 0 (-)");
+    if (!(spec.beta_visc >= 0.0)) a.fail("beta", "expected >= 0 (-)");
   }
   if (r.has("artificial_stress")) {
     const JsonReader a = r.object("artificial_stress");
     a.only({"epsilon", "n"});
-    spec->eps_stress = a.number("epsilon", "the artificial-stress factor (-)", 0.5);
-    spec->n_stress = a.number("n", "the exponent n (-; default W(0)/W(dx))", 0.0);
-    if (!(spec->eps_stress >= 0.0)) a.fail("epsilon", "expected >= 0 (-)");
-    if (a.has("n") && !(spec->n_stress > 0.0)) a.fail("n", "expected > 0 (-)");
+    spec.eps_stress = a.number("epsilon", "the artificial-stress factor (-)", 0.5);
+    spec.n_stress = a.number("n", "the exponent n (-; default W(0)/W(dx))", 0.0);
+    if (!(spec.eps_stress >= 0.0)) a.fail("epsilon", "expected >= 0 (-)");
+    if (a.has("n") && !(spec.n_stress > 0.0)) a.fail("n", "expected > 0 (-)");
   }
+}
+
+void read_damping(const JsonReader& r, const std::map<std::string, int>& index,
+                  const std::vector<std::string>& mat_names, MechanicalSpec& spec) {
   if (r.has("damping")) {
     const JsonReader d = r.object("damping");
     d.only({"eta", "materials"});
-    spec->eta_damping = d.number("eta", "the damping factor eta_d (-)", 0.0);
-    if (!(spec->eta_damping >= 0.0 && spec->eta_damping <= 1.0))
+    spec.eta_damping = d.number("eta", "the damping factor eta_d (-)", 0.0);
+    if (!(spec.eta_damping >= 0.0 && spec.eta_damping <= 1.0))
       d.fail("eta", "expected 0 <= eta_d <= 1 (-)");
     if (d.has("materials")) {
       const json& ml = d.json().at("materials");
       if (!ml.is_array() || ml.empty())
         d.fail("materials", "expected a non-empty list of material names (the damped ones)");
-      spec->damped_materials.assign(mat_names.size(), 0);
+      spec.damped_materials.assign(mat_names.size(), 0);
       for (const json& e : ml) {
         if (!e.is_string()) d.fail("materials", "expected material names, got " + e.dump());
         const auto it = index.find(e.get<std::string>());
         if (it == index.end())
           d.fail("materials", "unknown material \"" + e.get<std::string>() + "\"");
-        spec->damped_materials[it->second] = 1;
+        spec.damped_materials[it->second] = 1;
       }
     }
   }
+}
+
+// The gravity-loading stage and its p0 reset.
+void read_gravity_loading(const JsonReader& r, MechanicalSpec& spec) {
   if (r.has("gravity_loading")) {
     const JsonReader g = r.object("gravity_loading");
     g.only({"eta", "ke_tolerance", "max_steps", "elastic", "p0_reset"});
-    spec->gravity_loading = true;
-    spec->loading_eta = g.number("eta", "the damping factor of the stage (-)", 0.1);
-    if (!(spec->loading_eta > 0.0 && spec->loading_eta <= 1.0))
+    spec.gravity_loading = true;
+    spec.loading_eta = g.number("eta", "the damping factor of the stage (-)", 0.1);
+    if (!(spec.loading_eta > 0.0 && spec.loading_eta <= 1.0))
       g.fail("eta", "expected 0 < eta_d <= 1 (-)");
-    spec->loading_ke_tolerance =
+    spec.loading_ke_tolerance =
         g.number("ke_tolerance", "the kinetic energy over its largest value (-)", 1e-6);
-    if (!(spec->loading_ke_tolerance > 0.0 && spec->loading_ke_tolerance < 1.0))
+    if (!(spec.loading_ke_tolerance > 0.0 && spec.loading_ke_tolerance < 1.0))
       g.fail("ke_tolerance", "expected 0 < tolerance < 1 (-)");
-    spec->loading_max_steps = g.integer("max_steps", "the largest number of steps", 1000000);
-    if (spec->loading_max_steps < 1) g.fail("max_steps", "expected >= 1");
-    spec->loading_elastic = g.boolean("elastic", false);
+    spec.loading_max_steps = g.integer("max_steps", "the largest number of steps", 1000000);
+    if (spec.loading_max_steps < 1) g.fail("max_steps", "expected >= 1");
+    spec.loading_elastic = g.boolean("elastic", false);
     if (g.has("p0_reset")) {
       const JsonReader p = g.object("p0_reset");
       p.only({"OCR", "p0_min_Pa"});
-      spec->loading_p0_reset = true;
+      spec.loading_p0_reset = true;
       if (!p.has("OCR")) p.fail("OCR", "missing: expected the ratio p0*/p* after the stage (-)");
-      spec->loading_OCR = p.number("OCR", "the ratio p0*/p* after the stage (-)");
-      if (!(spec->loading_OCR >= 1.0)) p.fail("OCR", "expected OCR >= 1 (-)");
-      spec->loading_p0_min = p.number("p0_min_Pa", "the floor of p* in the reset (Pa)", 0.0);
-      if (!(spec->loading_p0_min >= 0.0)) p.fail("p0_min_Pa", "expected p0_min >= 0 (Pa)");
+      spec.loading_OCR = p.number("OCR", "the ratio p0*/p* after the stage (-)");
+      if (!(spec.loading_OCR >= 1.0)) p.fail("OCR", "expected OCR >= 1 (-)");
+      spec.loading_p0_min = p.number("p0_min_Pa", "the floor of p* in the reset (Pa)", 0.0);
+      if (!(spec.loading_p0_min >= 0.0)) p.fail("p0_min_Pa", "expected p0_min >= 0 (Pa)");
     }
   }
-  spec->cfl = r.number("cfl", "the solid Courant number (-)", 0.1);
-  if (!(spec->cfl > 0.0 && spec->cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");
-  spec->jaumann = r.boolean("jaumann", true);
-  spec->skin_over_dx = r.number("neighbour_skin_over_dx", "the neighbour skin over dx (-)", 0.3);
-  if (!(spec->skin_over_dx <= 1.0)) r.fail("neighbour_skin_over_dx", "expected <= 1 (-)");
+}
 
+void read_walls(const JsonReader& r, const std::vector<std::string>& body_names,
+                MechanicalSpec& spec) {
   if (r.has("walls")) {
     const json& arr = r.json().at("walls");
     if (!arr.is_array()) r.fail("walls", "expected a list of walls");
@@ -289,9 +296,13 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
         w.fail("type", "expected \"no_slip\" or \"free_slip\", got \"" + t + "\"");
       ws.layers = w.integer("layers", "the number of dummy layers", 3);
       if (ws.layers < 2 || ws.layers > 6) w.fail("layers", "expected 2 to 6 layers");
-      spec->walls.push_back(ws);
+      spec.walls.push_back(ws);
     }
   }
+}
+
+void read_driven(const JsonReader& r, const Scene& s, const std::vector<std::string>& body_names,
+                 MechanicalSpec& spec) {
   if (r.has("driven")) {
     const json& arr = r.json().at("driven");
     if (!arr.is_array()) r.fail("driven", "expected a list of driven boundaries");
@@ -320,19 +331,53 @@ std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
       }
       ds.initialise_body = d.boolean("initialise_body", true);
       ds.whole_body = d.boolean("whole_body", false);
-      spec->driven.push_back(ds);
+      spec.driven.push_back(ds);
     }
   }
+}
+
+void read_surcharge(const JsonReader& r, const Scene& s, const std::vector<std::string>& body_names,
+                    MechanicalSpec& spec) {
   if (r.has("surcharge")) {
     const JsonReader q = r.object("surcharge");
     q.only({"body", "pressure_Pa"});
-    spec->surcharge_body = index_of(q, "body", "body", body_names);
-    if (s.bodies[spec->surcharge_body].polygon)
+    spec.surcharge_body = index_of(q, "body", "body", body_names);
+    if (s.bodies[spec.surcharge_body].polygon)
       q.fail("body", "a surcharge needs a rectangular body");
     if (!q.has("pressure_Pa"))
       q.fail("pressure_Pa", "missing: expected the surcharge on the top (Pa, compression +)");
-    spec->surcharge = q.number("pressure_Pa", "the surcharge on the top (Pa, compression +)");
+    spec.surcharge = q.number("pressure_Pa", "the surcharge on the top (Pa, compression +)");
   }
+}
+
+}  // namespace
+
+std::shared_ptr<const MechanicalSpec> read_mechanical_scene(
+    const JsonReader& scene, const Scene& s, const std::map<std::string, int>& index) {
+  const JsonReader r = scene.object("mechanical");
+  r.only({"materials", "initial", "gravity_m_s2", "artificial_viscosity", "artificial_stress",
+          "damping", "gravity_loading", "cfl", "jaumann", "neighbour_skin_over_dx", "walls",
+          "driven", "surcharge"});
+  auto spec = std::make_shared<MechanicalSpec>();
+  std::vector<std::string> mat_names(index.size()), body_names;
+  for (const auto& [n, i] : index) mat_names[i] = n;
+  for (const BodySpec& b : s.bodies) body_names.push_back(b.name);
+
+  read_mech_materials(r, s, index, mat_names, *spec);
+  read_mech_initial(r, s, body_names, *spec);
+  spec->gravity = pair_of(r, "gravity_m_s2", "the gravity [gx, gy] (m/s^2)", {0.0, 0.0});
+  read_artificial_terms(r, *spec);
+  read_damping(r, index, mat_names, *spec);
+  read_gravity_loading(r, *spec);
+  spec->cfl = r.number("cfl", "the solid Courant number (-)", 0.1);
+  if (!(spec->cfl > 0.0 && spec->cfl <= 1.0)) r.fail("cfl", "expected 0 < cfl <= 1 (-)");
+  spec->jaumann = r.boolean("jaumann", true);
+  spec->skin_over_dx = r.number("neighbour_skin_over_dx", "the neighbour skin over dx (-)", 0.3);
+  if (!(spec->skin_over_dx <= 1.0)) r.fail("neighbour_skin_over_dx", "expected <= 1 (-)");
+
+  read_walls(r, body_names, *spec);
+  read_driven(r, s, body_names, *spec);
+  read_surcharge(r, s, body_names, *spec);
   return spec;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "casmf/relations/suction.hpp"
 #include "casmf/sph/simulation.hpp"
@@ -17,6 +18,50 @@ double ColumnFV::sample(const std::vector<double>& f, double y) const {
   const double w = u - a;
   return (1.0 - w) * f[a] + w * f[a + 1];
 }
+
+namespace {
+
+// Heat fluxes on the N + 1 faces: harmonic conductivities inside, the boundary faces at half a
+// cell from the prescribed temperatures Tb (bottom) and Tt (top).
+void heat_faces(const std::vector<double>& T, const std::vector<double>& lam, double Tb, double Tt,
+                double dy, std::vector<double>& q) {
+  const int N = int(T.size());
+  for (int f = 0; f <= N; ++f) {
+    if (f == 0)
+      q[f] = -lam[0] * (T[0] - Tb) / (0.5 * dy);
+    else if (f == N)
+      q[f] = -lam[N - 1] * (Tt - T[N - 1]) / (0.5 * dy);
+    else
+      q[f] = -2.0 * lam[f - 1] * lam[f] / (lam[f - 1] + lam[f]) * (T[f] - T[f - 1]) / dy;
+  }
+}
+
+// The explicit heat step 0.2 dy^2 min C / max lambda (lambda at the boundary and initial
+// temperatures and unfrozen), capped by the reference's dt_s.
+double fv_step(const HeatMaterial& M, const HydraulicSpec& hs, const std::vector<double>& C,
+               std::initializer_list<double> Ts, double dy) {
+  double cmin = INFINITY, lmax = 0.0;
+  for (double Ci : C) cmin = std::min(cmin, Ci);
+  for (double Tq : Ts) lmax = std::max(lmax, M.eval(Tq).lambda);
+  lmax = std::max(lmax, M.props.conductivity(M.porosity, 0.0));
+  double dt_max = 0.2 * dy * dy * cmin / lmax;
+  if (hs.reference && hs.reference->dt_s > 0.0) dt_max = std::min(dt_max, hs.reference->dt_s);
+  return dt_max;
+}
+
+ColumnProfiles profiles_at(double t, const std::vector<double>& T, const std::vector<double>& Sr,
+                           const std::vector<double>& p) {
+  ColumnProfiles cp;
+  cp.t = t;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    cp.T_C.push_back(T[i] - kZeroCelsius);
+    cp.Si.push_back(1.0 - Sr[i]);
+    cp.pl.push_back(p[i]);
+  }
+  return cp;
+}
+
+}  // namespace
 
 ColumnFV freezing_column_fv(const Scene& s, const std::vector<double>& times) {
   const HydraulicSpec& hs = *s.hydraulic;
@@ -56,27 +101,14 @@ ColumnFV freezing_column_fv(const Scene& s, const std::vector<double>& times) {
     }
   };
   props();
-  double cmin = INFINITY, lmax = 0.0;
-  for (int i = 0; i < N; ++i) cmin = std::min(cmin, C[i]);
-  for (double Tq : {Tb, Tt, T[0]}) lmax = std::max(lmax, M.eval(Tq).lambda);
-  lmax = std::max(lmax, M.props.conductivity(n, 0.0));
-  double dt_max = 0.2 * dy * dy * cmin / lmax;
-  if (hs.reference && hs.reference->dt_s > 0.0) dt_max = std::min(dt_max, hs.reference->dt_s);
+  const double dt_max = fv_step(M, hs, C, {Tb, Tt, T[0]}, dy);
   std::vector<double> Sr_old(N), q(N + 1), a(N), bd(N), c(N), d(N);
   std::vector<std::uint8_t> fr_old(N);
   double t = 0.0;
   for (double tout : times) {
     while (t < tout - 1e-9 * tout) {
       const double dt = std::min(dt_max, tout - t);
-      // heat: explicit, faces harmonic, boundary faces at half a cell
-      for (int f = 0; f <= N; ++f) {
-        if (f == 0)
-          q[f] = -lam[0] * (T[0] - Tb) / (0.5 * dy);
-        else if (f == N)
-          q[f] = -lam[N - 1] * (Tt - T[N - 1]) / (0.5 * dy);
-        else
-          q[f] = -2.0 * lam[f - 1] * lam[f] / (lam[f - 1] + lam[f]) * (T[f] - T[f - 1]) / dy;
-      }
+      heat_faces(T, lam, Tb, Tt, dy, q);
       for (int i = 0; i < N; ++i) {
         fr_old[i] = T[i] < Tf - hs.dT_tol;
         Sr_old[i] = Sr[i];
@@ -104,14 +136,7 @@ ColumnFV freezing_column_fv(const Scene& s, const std::vector<double>& times) {
       p = d;
       t += dt;
     }
-    ColumnProfiles cp;
-    cp.t = tout;
-    for (int i = 0; i < N; ++i) {
-      cp.T_C.push_back(T[i] - kZeroCelsius);
-      cp.Si.push_back(1.0 - Sr[i]);
-      cp.pl.push_back(p[i]);
-    }
-    R.at.push_back(cp);
+    R.at.push_back(profiles_at(tout, T, Sr, p));
   }
   return R;
 }

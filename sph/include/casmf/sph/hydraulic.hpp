@@ -85,6 +85,8 @@ class HydraulicKernel {
  private:
   double storage(std::size_t i) const;  // C (1/Pa)
   double source(std::size_t i) const;   // s (1/s)
+  // the inflow and storage of an implicit step (p_old: the real pressures before it)
+  void book_implicit(double dt, const std::vector<double>& C, const std::vector<double>& p_old);
   // Sum over pairs: sumA, sum A (p_j + gamma y_j - gamma y_i), first-order term E; with bA,
   // the sums of A and A phi_j over pairs with drained mirrors and fixed particles.
   void pairs(std::size_t i, const std::vector<double>& p, double& sumA, double& num, double& E,

@@ -26,51 +26,52 @@ struct NeighbourList {
   }
 };
 
-// Neighbours (j != i, |x_i - x_j| < radius) of the first n_rows particles among all particles.
+// Cells of side `radius` over the particles' bounding box, with the particles sorted by cell
+// (a counting sort, stable in particle index).
 template <int D>
-NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double radius) {
-  const std::size_t N = P.size();
-  NeighbourList L;
-  L.offset.assign(n_rows + 1, 0);
-  if (N == 0) return L;
-  std::array<double, D> lo, hi;
+struct CellGrid {
+  std::array<double, D> lo;
   std::array<long, D> nc;
-  for (int m = 0; m < D; ++m) {
-    const auto [a, b] = std::minmax_element(P.x[m].begin(), P.x[m].end());
-    lo[m] = *a;
-    hi[m] = *b;
-    nc[m] = std::max(1L, long(std::floor((hi[m] - lo[m]) / radius)) + 1);
+  double radius = 0.0;
+  std::vector<std::int64_t> start;  // particles of cell c: sorted[start[c] .. start[c+1])
+  std::vector<std::int32_t> sorted;
+
+  CellGrid(const Particles<D>& P, double r) : radius(r) {
+    const std::size_t N = P.size();
+    for (int m = 0; m < D; ++m) {
+      const auto [a, b] = std::minmax_element(P.x[m].begin(), P.x[m].end());
+      lo[m] = *a;
+      nc[m] = std::max(1L, long(std::floor((*b - lo[m]) / radius)) + 1);
+    }
+    long ncell = 1;
+    for (int m = 0; m < D; ++m) ncell *= nc[m];
+    start.assign(ncell + 1, 0);
+    std::vector<std::int32_t> cell(N);
+    for (std::size_t i = 0; i < N; ++i) {
+      cell[i] = std::int32_t(flat(cell_of(P, i)));
+      ++start[cell[i] + 1];
+    }
+    for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+    sorted.resize(N);
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < N; ++i) sorted[fill[cell[i]]++] = std::int32_t(i);
   }
-  auto cell_of = [&](std::size_t i) {
+  std::array<long, D> cell_of(const Particles<D>& P, std::size_t i) const {
     std::array<long, D> c;
     for (int m = 0; m < D; ++m)
       c[m] = std::min(nc[m] - 1, long(std::floor((P.x[m][i] - lo[m]) / radius)));
     return c;
-  };
-  auto flat = [&](const std::array<long, D>& c) {
+  }
+  long flat(const std::array<long, D>& c) const {
     long f = 0;
     for (int m = D - 1; m >= 0; --m) f = f * nc[m] + c[m];
     return f;
-  };
-  long ncell = 1;
-  for (int m = 0; m < D; ++m) ncell *= nc[m];
-  // counting sort of particles by cell, stable in particle index
-  std::vector<std::int64_t> start(ncell + 1, 0);
-  std::vector<std::int32_t> cell(N);
-  for (std::size_t i = 0; i < N; ++i) {
-    cell[i] = std::int32_t(flat(cell_of(i)));
-    ++start[cell[i] + 1];
   }
-  for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
-  std::vector<std::int32_t> sorted(N);
-  {
-    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < N; ++i) sorted[fill[cell[i]]++] = std::int32_t(i);
-  }
-  const double r2 = radius * radius;
-  // Visits the neighbours of i in a fixed order; f(j) for each.
-  auto visit = [&](std::size_t i, auto&& f) {
-    const std::array<long, D> c = cell_of(i);
+  // Visits the neighbours j != i of i closer than radius in a fixed order; f(j) for each.
+  template <class F>
+  void visit(const Particles<D>& P, std::size_t i, F&& f) const {
+    const double r2 = radius * radius;
+    const std::array<long, D> c = cell_of(P, i);
     std::array<long, D> d;
     d.fill(-1);
     while (true) {
@@ -100,12 +101,21 @@ NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double
       }
       if (m == D) break;
     }
-  };
+  }
+};
+
+// Neighbours (j != i, |x_i - x_j| < radius) of the first n_rows particles among all particles.
+template <int D>
+NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double radius) {
+  NeighbourList L;
+  L.offset.assign(n_rows + 1, 0);
+  if (P.size() == 0) return L;
+  const CellGrid<D> grid(P, radius);
   std::vector<std::int64_t> count(n_rows, 0);
 #pragma omp parallel for schedule(static) if (std::int64_t(n_rows) > parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(n_rows); ++i) {
     std::int64_t n = 0;
-    visit(std::size_t(i), [&](std::int32_t) { ++n; });
+    grid.visit(P, std::size_t(i), [&](std::int32_t) { ++n; });
     count[i] = n;
   }
   for (std::size_t i = 0; i < n_rows; ++i) L.offset[i + 1] = L.offset[i] + count[i];
@@ -113,7 +123,7 @@ NeighbourList build_neighbours(const Particles<D>& P, std::size_t n_rows, double
 #pragma omp parallel for schedule(static) if (std::int64_t(n_rows) > parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(n_rows); ++i) {
     std::int64_t k = L.offset[i];
-    visit(std::size_t(i), [&](std::int32_t j) { L.index[k++] = j; });
+    grid.visit(P, std::size_t(i), [&](std::int32_t j) { L.index[k++] = j; });
   }
   return L;
 }
