@@ -29,8 +29,8 @@ std::vector<CaseRow> sph_darcy(const std::string& out_dir, bool) {
     add("q / (k dh/L)", q.max_rel, 1e-6, r.wall_s,
         "max over particles of |q - k dh/L| / (k dh/L), k dh/L = " + std::to_string(q.q_expected) +
             " m/s");
-    // the 1 % at both Peclet numbers; Pe 5 misses it at dx 0.03 m (docs/sph-model.md
-    // section 3.6): the row fails rather than carry a wider tolerance
+    // the 1 % at both Peclet numbers (SSP-RK3 with the dispersion correction;
+    // docs/sph-model.md sections 3.6 and 3.7)
     add("T e_inf", r.errors.empty() ? NAN : r.errors.back().e_inf, 1e-2, 0.0,
         "e_inf at t = " + std::to_string(m->scene.end_s) + " s against van Genuchten-Alves");
   }

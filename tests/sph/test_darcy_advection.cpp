@@ -62,8 +62,9 @@ TEST(DarcyAdvection, Peclet05FluxIsKDhOverLAndProfileWithin1Percent) {
 }
 
 TEST(DarcyAdvection, Peclet5FluxIsKDhOverL) {
-  // the profile at Pe 5 is casmf verify's row (4 % at dx 0.03 m: not within 1 %, see the docs);
-  // here the flux after 0.2 s
+  // the profile at Pe 5 to 1.2 s is casmf verify's row (0.86 %, 18 s; the scheme's test at 0.3 s
+  // is RigidThermalHydraulic.Ssprk3AndDispersionCorrectionOnThePe5Column); here the flux after
+  // 0.2 s
   const ColumnRun c = run_column("darcy_advection_pe5.json", 0.2);
   std::printf("Pe 5: q %.9g (k dh/L %.9g), max rel %.2e\n", c.q.q_mean, c.q.q_expected,
               c.q.max_rel);
@@ -75,6 +76,7 @@ TEST(DarcyAdvection, NoneLeavesTheHeatUnadvected) {
   // the same column without advection is far from the advected reference: the check can fail
   json j = read_json("scenes/darcy_advection_pe05.json");
   j["thermal"]["advection"] = "none";
+  j["thermal"].erase("dispersion_correction");  // it corrects the advection: refused without it
   j.erase("reference");
   SceneOverrides o;
   o.vtu = false;

@@ -74,6 +74,7 @@ std::unique_ptr<Model> build_model(const Scene& s) {
   ho.seepage_velocity = s.seepage_velocity;
   ho.stabilise = s.stabilise;
   ho.delta0 = s.delta0;
+  ho.dispersion_correction = s.dispersion_correction;
   ho.h = m->h;
   ho.dx = s.dx;
   m->heat =

@@ -226,12 +226,14 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   }
   if (r.has("reference")) h.reference = read_water_reference(r.object("reference"), s);
   // (time.integrator "implicit" is checked with the physics, in scene.cpp)
-  if (s.integrator == HeatIntegrator::cvode || s.enthalpy_form || s.scheme != HeatScheme::euler)
+  // (SSP-RK3 is for rigid scenes: the coupled ones are checked with the mechanics)
+  if (s.integrator == HeatIntegrator::cvode || s.enthalpy_form)
     root.object("time").fail(
         "integrator",
-        "scenes with water advance heat by explicit Euler in the apparent-capacity form "
-        "(time.integrator \"explicit\", scheme \"euler\", latent_heat \"apparent\") or, "
-        "coupled to the mechanics, by backward Euler (\"implicit\")");
+        "scenes with water advance heat explicitly in the apparent-capacity form "
+        "(time.integrator \"explicit\", latent_heat \"apparent\"; scheme \"euler\", or "
+        "\"ssprk3\" without mechanics) or, coupled to the mechanics, by backward Euler "
+        "(\"implicit\")");
   s.hydraulic = h;
 }
 

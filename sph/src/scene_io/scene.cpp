@@ -207,7 +207,7 @@ void SceneReader::physics() {
 void SceneReader::thermal() {
   const JsonReader t = req_object(r, "thermal", "a thermal object");
   t.only({"gradient", "first_order_correction", "max_condition", "advection", "stabilisation",
-          "latent_heat", "free_surface"});
+          "latent_heat", "free_surface", "dispersion_correction"});
   const std::string g = t.string("gradient", "\"corrected\" or \"symmetric\"", "corrected");
   if (g == "symmetric") {
     s.corrected = false;
@@ -251,6 +251,9 @@ void SceneReader::thermal() {
     s.delta0 = st.number("delta0", "the diffusion coefficient delta0 (-)", 0.1);
     if (!(s.delta0 >= 0.0)) st.fail("delta0", "expected delta0 >= 0 (-)");
   }
+  s.dispersion_correction = t.boolean("dispersion_correction", false);
+  if (s.dispersion_correction && !s.advection)
+    t.fail("dispersion_correction", "needs thermal.advection (it corrects the advective gradient)");
   const std::string lh = t.string("latent_heat", "\"apparent\" or \"enthalpy\"", "apparent");
   if (lh == "enthalpy")
     s.enthalpy_form = true;

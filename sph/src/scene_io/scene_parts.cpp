@@ -210,6 +210,10 @@ void SceneReader::coupling() {
   if (mechanical != r.has("mechanical"))
     r.fail("mechanical", "expected with \"mechanical\" in physics, and only then");
   if (mechanical) s.mechanical = read_mechanical_scene(r, s, mat_index);
+  if (mechanical && s.scheme != HeatScheme::euler)
+    r.object("time").fail("scheme",
+                          "coupled scenes advance heat by explicit Euler (\"euler\"); "
+                          "\"ssprk3\" is for thermal-only and rigid thermal-hydraulic scenes");
   if (mechanical && s.hydraulic && s.hydraulic->integrator == WaterIntegrator::implicit &&
       !(s.hydraulic->Kl > 0.0))
     r.object("hydraulic")
@@ -258,6 +262,10 @@ void SceneReader::integrator_checks() {
         t.fail("integrator",
                "\"implicit\" heat does not carry the advection stabiliser "
                "(thermal.stabilisation); use \"explicit\"");
+      if (s.dispersion_correction)
+        t.fail("integrator",
+               "\"implicit\" heat does not carry thermal.dispersion_correction; use "
+               "\"explicit\"");
       if (!coupled && !(s.dt_s > 0.0))
         t.fail("dt_s", "missing: \"implicit\" needs the heat step dt_s > 0 (s)");
     }

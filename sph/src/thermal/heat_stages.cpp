@@ -40,6 +40,8 @@ class ExplicitHeat final : public Stage {
   }
   void advance(LoopContext& c) override {
     const double dt = c.dt;
+    // the temperature form restarts from T (another stage may have moved it)
+    if (!enthalpy_) std::copy(P_.T.begin(), P_.T.begin() + std::ptrdiff_t(n_), u_.begin());
     derivative(c.r);
     if (!rk3_) {
       axpy(u_, 0.0, u_, 1.0, dt);

@@ -52,8 +52,8 @@ StepPlan plan_step(const Model& m, const std::vector<double>& r, double S) {
     if (s.max_dT_K > 0.0) add("time.max_dT_K", rate_cap(m, r, s.max_dT_K));
   } else if (heat_solved(m) && s.integrator == HeatIntegrator::explicit_step) {
     const StepLimits L = step_limits(m);
-    // SSP-RK3 takes a multiple of the CFL step (thermal-only scenes: the others are Euler)
-    const bool rk3 = !m.mech && !m.hydro && s.scheme == HeatScheme::ssprk3;
+    // SSP-RK3 takes a multiple of the CFL step (rigid scenes: the coupled ones are Euler)
+    const bool rk3 = !m.mech && s.scheme == HeatScheme::ssprk3;
     const double f = rk3 ? s.rk3_factor : 1.0;
     add("heat", L.heat * f);
     if (s.advection) add("advection", L.advection * f);

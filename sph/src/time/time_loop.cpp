@@ -32,8 +32,10 @@ StagePtr heat_stage(Model& m) {
     case HeatIntegrator::explicit_step:
       break;
   }
-  // thermal-only scenes: Euler or SSP-RK3 on T or e; with water or a solid, Euler on T
-  return m.mech || m.hydro ? euler_heat_stage() : explicit_heat_stage(m);
+  // thermal-only scenes: Euler or SSP-RK3 on T or e; rigid thermal-hydraulic ones: Euler or
+  // SSP-RK3 on T; with a solid, Euler on T
+  if (m.mech || (m.hydro && m.scene.scheme == HeatScheme::euler)) return euler_heat_stage();
+  return explicit_heat_stage(m);
 }
 
 }  // namespace

@@ -24,6 +24,8 @@ struct HeatOptions {
   const double* q_field = nullptr;
   bool stabilise = false;  // D_T of eqs. 71-74
   double delta0 = 0.1;
+  // the advective gradient less its third-derivative truncation (docs/sph-model.md section 3.7)
+  bool dispersion_correction = false;
   double h = 0.0, dx = 0.0;
 };
 
@@ -100,7 +102,8 @@ class HeatKernel {
     r.resize(rows);
     const double* T = P_.T.data();
     const double* k = P_.lambda.data();
-    const bool need_grad_j = o_.stabilise;
+    const bool dispersive = o_.advection && o_.dispersion_correction;
+    const bool need_grad_j = o_.stabilise || dispersive;
     if (need_grad_j) {
 #pragma omp parallel for schedule(static) if (std::int64_t(rows) > parallel_threshold)
       for (std::int64_t i = 0; i < std::int64_t(rows); ++i) {
@@ -108,6 +111,7 @@ class HeatKernel {
         for (int m = 0; m < D; ++m) grad[D * i + m] = g[m];
       }
     }
+    if (dispersive) laplacian_field();
 #pragma omp parallel for schedule(static) if (std::int64_t(rows) > parallel_threshold)
     for (std::int64_t i = 0; i < std::int64_t(rows); ++i) {
       if (P_.fixed_T[i]) {
@@ -133,6 +137,7 @@ class HeatKernel {
           adv += a[m] * g[m];
           wn += a[m] * a[m];
         }
+        if (dispersive && wn > 0.0) adv -= dispersion(std::size_t(i), a, wn);
         s -= adv;
         if (o_.stabilise && wn > 0.0) s += std::sqrt(wn) * stabilising(std::size_t(i), wn, ki);
       }
@@ -148,8 +153,51 @@ class HeatKernel {
   // the store's heat-property block (Particles::C_eff, C_app, Sr), borrowed
   std::vector<double>&C_eff, &C_app, &Sr;
   std::vector<double> grad;  // corrected temperature gradient of each row (with stabilise)
+  std::vector<double> lap;   // plain Laplacian of T, every particle (dispersion_correction)
 
  private:
+  // The plain Laplacian (eq. 53's trace with the first-order correction, unit conductivity) on
+  // the rows, then onto the mirrors with their value map's sign (an antisymmetric temperature
+  // image has the opposite curvature); other boundary particles are skipped by dispersion().
+  void laplacian_field() {
+    const std::size_t rows = L_.rows(), N = P_.size();
+    lap.assign(N, 0.0);
+    const double* T = P_.T.data();
+#pragma omp parallel for schedule(static) if (std::int64_t(rows) > parallel_threshold)
+    for (std::int64_t i = 0; i < std::int64_t(rows); ++i) {
+      double s = 0.0;
+      for (std::int64_t q = L_.offset[i]; q < L_.offset[i + 1]; ++q)
+        s += 2.0 * (T[L_.index[q]] - T[i]) * G_.lw[q];
+      if (o_.first_order_correction)
+        for (int m = 0; m < D; ++m) s -= 2.0 * grad[D * i + m] * G_.S[D * i + m];
+      lap[i] = s;
+    }
+    for (std::size_t i = rows; i < N; ++i)
+      if (P_.kind[i] == Kind::mirror) lap[i] = P_.mirror_sign[i] * lap[P_.source[i]];
+  }
+
+  // a . c_i grad(lap T)_i: the corrected gradient's error along the flow direction e = a/|a| is
+  // c_i T_eee + ..., c_i = (1/6) sum_j V_j (r_ji . e)^3 (L_i grad W_ij . e) (m^2); T_eee is taken
+  // as e . grad(lap T), the corrected gradient of the Laplacian field. Neighbours that are
+  // neither real nor mirrors take lap_j = lap_i.
+  double dispersion(std::size_t i, const std::array<double, D>& a, double wn2) const {
+    const std::size_t rows = L_.rows();
+    const double inv = 1.0 / std::sqrt(wn2);
+    double c = 0.0, ag = 0.0;
+    for (std::int64_t q = L_.offset[i]; q < L_.offset[i + 1]; ++q) {
+      const std::int32_t j = L_.index[q];
+      double re = 0.0, ge = 0.0, agw = 0.0;
+      for (int m = 0; m < D; ++m) {
+        re += (P_.x[m][j] - P_.x[m][i]) * a[m] * inv;
+        ge += G_.gw[D * q + m] * a[m] * inv;
+        agw += G_.gw[D * q + m] * a[m];
+      }
+      c += re * re * re * ge;
+      if (std::size_t(j) < rows || P_.kind[j] == Kind::mirror) ag += (lap[j] - lap[i]) * agw;
+    }
+    return c / 6.0 * ag;
+  }
+
   // delta h sum_j V_j Psi_ij . grad^W_ij (eqs. 71-74), to be multiplied by |w|. Decision: the
   // printed D_T lacks a speed; like the sound speed of delta-SPH, the advective coefficient |w|
   // makes it an energy rate. Boundary neighbours take grad T_j = grad T_i.

@@ -102,6 +102,7 @@ struct Scene {
   std::array<double, 2> q{};
   bool stabilise = false;
   double delta0 = 0.1;
+  bool dispersion_correction = false;  // thermal.dispersion_correction (section 3.7)
   bool enthalpy_form = false;  // latent heat: apparent capacity (default) or enthalpy update
   bool free_surface = false;
   double free_surface_T_C = 0.0, free_surface_threshold = 0.84;
