@@ -22,7 +22,7 @@ HeatSource surface_robin(const Model& m, std::size_t i) {
   double c[2] = {0.0, 0.0};
   for (std::int64_t k = m.nbr.offset[i]; k < m.nbr.offset[i + 1]; ++k) {
     const std::int32_t j = m.nbr.index[k];
-    const double dx = P.x[0][j] - P.x[0][i], dy = P.x[1][j] - P.x[1][i];
+    const double dx = P.sep(0, j, i), dy = P.x[1][j] - P.x[1][i];
     const double w = P.V[j] * m.kernel.W(std::hypot(dx, dy));
     c[0] += w * dx;
     c[1] += w * dy;

@@ -199,6 +199,7 @@ BuiltParticles build_particles(const Scene& s) {
   BuiltParticles B;
   Particles<2>& P = B.P;
   P.allocate_thermal();
+  P.period_x = s.periodic_L, P.period_x0 = s.periodic_x0;
   std::vector<int> body_of;
   add_body_particles(s, P, body_of);
   P.n_real = P.size();

@@ -28,7 +28,8 @@ HydraulicKernel::HydraulicKernel(Particles<2>& P, const NeighbourList& L, const 
   q_darcy.assign(2 * P.n_real, 0.0);  // never resized: the heat kernel may hold its address
   for (std::size_t m = 0; m < s_.materials.size(); ++m)
     laws_.push_back(make_permeability(s_.materials[m], mats_[m].porosity));
-  const double gw = s_.gamma_w();
+  // the hydrostatic field below the table, normal to the layer with the head along gravity
+  const double gw = s_.head_along_gravity ? s_.head_gamma() : s_.gamma_w();
   for (std::size_t i = 0; i < N; ++i) {
     const double y = P.x[1][i];
     pl[i] = s_.water_table ? gw * (s_.water_table_y - y) + s_.pl0 : s_.pl0;
@@ -39,13 +40,13 @@ HydraulicKernel::HydraulicKernel(Particles<2>& P, const NeighbourList& L, const 
 }
 
 void HydraulicKernel::apply_mirrors(std::vector<double>& p) const {
-  const double gh = s_.head_gamma();
+  const double gh = s_.head_gamma(), gx = s_.head_gamma_x();
   for (std::size_t i = P_.n_real; i < P_.size(); ++i) {
     const std::int32_t src = P_.source[i];
     if (mode_[i] == 2)
       p[i] = 2.0 * drained_pl_[i] - p[src];
     else
-      p[i] = p[src] + gh * (P_.x[1][src] - P_.x[1][i]);
+      p[i] = p[src] + gh * (P_.x[1][src] - P_.x[1][i]) + gx * P_.sep(0, std::size_t(src), i);
   }
 }
 
@@ -82,6 +83,7 @@ double HydraulicKernel::storage(std::size_t i) const {
   const double n = mats_[P_.material[i]].porosity;
   double C = s_.Kl > 0.0 ? n * Sr_[i] / s_.Kl : 0.0;
   if (s_.negative_pressure_stabilisation && pl[i] < 0.0) C += s_.Cs_u;
+  if (i < skeleton_storage.size()) C += skeleton_storage[i];
   return C;
 }
 
@@ -98,7 +100,9 @@ double HydraulicKernel::source(std::size_t i) const {
 
 void HydraulicKernel::pairs(std::size_t i, const std::vector<double>& p, double& sumA, double& num,
                             double& E, double* bA, double* bphi) const {
-  const double gw = s_.head_gamma();  // the elevation term of the head (0: excess pressure)
+  // the elevation term of the head (0: excess pressure); its x part (head along a tilted
+  // gravity) relative to x_i, so that a periodic x sees the nearest image
+  const double gw = s_.head_gamma(), gx = s_.head_gamma_x();
   const double ki = k[i], yi = P_.x[1][i], phi_i = p[i] + gw * yi;
   double g0 = 0.0, g1 = 0.0, ba = 0.0, bp = 0.0;
   sumA = num = 0.0;
@@ -107,7 +111,7 @@ void HydraulicKernel::pairs(std::size_t i, const std::vector<double>& p, double&
     if (s_.thaw_front_impermeable && frozen[i] != frozen[j]) continue;  // T-e
     const double kj = k[j];
     const double A = ki + kj > 0.0 ? 4.0 * ki * kj / (ki + kj) * G_.lw[q] : 0.0;
-    const double phi_j = p[j] + gw * P_.x[1][j];
+    const double phi_j = p[j] + gw * P_.x[1][j] + gx * P_.sep(0, std::size_t(j), i);
     sumA += A;
     num += A * (phi_j - gw * yi);
     g0 += (phi_j - phi_i) * G_.gw[2 * q];
@@ -216,7 +220,7 @@ void HydraulicKernel::shepard() {
     double num = P_.V[i] * K_.W(0.0) * pl[i], den = P_.V[i] * K_.W(0.0);
     for (std::int64_t q = L_.offset[i]; q < L_.offset[i + 1]; ++q) {
       const std::int32_t j = L_.index[q];
-      const double d = std::hypot(P_.x[0][j] - P_.x[0][i], P_.x[1][j] - P_.x[1][i]);
+      const double d = std::hypot(P_.sep(0, j, i), P_.x[1][j] - P_.x[1][i]);
       const double w = P_.V[j] * K_.W(d);
       num += w * pl[j];
       den += w;
@@ -236,7 +240,8 @@ void HydraulicKernel::darcy_flux() {
 #pragma omp parallel for schedule(static) if (std::int64_t(n) > parallel_threshold)
   for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
     const auto g = gradient<2>(L_, G_, work_, std::size_t(i));
-    q_darcy[2 * i] = -k[i] / gw * g[0];
+    // the x part of the elevation term is linear: its corrected gradient is head_gamma_x
+    q_darcy[2 * i] = -k[i] / gw * (g[0] + s_.head_gamma_x());
     q_darcy[2 * i + 1] = -k[i] / gw * g[1];
   }
 }

@@ -59,7 +59,7 @@ void scale_held_rows(std::vector<Eigen::Triplet<double>>& trip,
 
 void HydraulicKernel::implicit_step(double dt) {
   const std::size_t n = P_.n_real;
-  const double gw = s_.gamma_w(), gh = s_.head_gamma();
+  const double gw = s_.gamma_w(), gh = s_.head_gamma(), gx = s_.head_gamma_x();
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(std::size_t(L_.offset[n]) + n);
   const auto nn = static_cast<Eigen::Index>(n);
@@ -104,6 +104,7 @@ void HydraulicKernel::implicit_step(double dt) {
         kap += sig * pl[src];
         sig = 0.0;
       }
+      kap += gx * P_.sep(0, std::size_t(j), i);  // the head's x part (along a tilted gravity)
       diag += a;
       rhs += a * (kap - gh * yi);
       if (sig != 0.0) trip.emplace_back(Eigen::Index(i), Eigen::Index(src), -a * sig);

@@ -26,7 +26,7 @@ class Water final : public Stage {
     const HydraulicSpec& hs = *c.m.scene.hydraulic;
     if (l_) {
       for (std::size_t i = 0; i < c.m.P().n_real; ++i)
-        l_->div[i] = l_->undrained ? 0.0 : l_->F.ev_acc[i] / c.dt;
+        l_->div[i] = l_->undrained || l_->fixed_stress ? 0.0 : l_->F.ev_acc[i] / c.dt;
       if (l_->undrained) W.end_undrained(l_->F.pl);
     }
     water_step(c.m, c.dt);

@@ -175,7 +175,7 @@ void Mechanics::strain_increments(double dt, std::vector<Vec6>& deps, std::vecto
     double M[2][2] = {{0, 0}, {0, 0}}, G[2][2] = {{0, 0}, {0, 0}};
     for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
       const Nb& pj = pk[std::size_t(nbr_.index[k])];
-      const double rx = pj.x - pi.x, ry = pj.y - pi.y;
+      const double rx = P.wrap_dx(pj.x - pi.x), ry = pj.y - pi.y;
       const double d2 = rx * rx + ry * ry;
       if (d2 >= r2) continue;
       const double d = std::sqrt(d2);
@@ -335,7 +335,8 @@ void Mechanics::step(double dt) {
       P.x[c][i] += dt * F_.v[c][i];
       F_.u[c][i] += dt * F_.v[c][i];
     }
-    const double ex = P.x[0][i] - x_built_[0][i], ey = P.x[1][i] - x_built_[1][i];
+    P.x[0][i] = P.wrap_x(P.x[0][i]);  // periodic x: back into the period
+    const double ex = P.wrap_dx(P.x[0][i] - x_built_[0][i]), ey = P.x[1][i] - x_built_[1][i];
     moved2 = std::max(moved2, ex * ex + ey * ey);
   }
   T_.update += omp_get_wtime() - t1;

@@ -73,7 +73,7 @@ void Mechanics::momentum() {
     for (std::int64_t k = nbr_.offset[i]; k < nbr_.offset[i + 1]; ++k) {
       const MomentumNb& pj = pk[std::size_t(nbr_.index[k])];
       const auto &Sj = pj.S, &Rj = pj.R;
-      const double rx = pi.x - pj.x, ry = pi.y - pj.y;  // x_ij
+      const double rx = P.wrap_dx(pi.x - pj.x), ry = pi.y - pj.y;  // x_ij
       const double d2 = rx * rx + ry * ry;
       if (d2 >= r2) continue;
       const double d = std::sqrt(d2);

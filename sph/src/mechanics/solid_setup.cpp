@@ -92,8 +92,10 @@ void add_walls(SolidAdder& A, const Scene& s, const MechanicalSpec& spec) {
     double a0 = along_x ? bx[0] : bx[1];
     long n = std::lround((along_x ? bx[2] - bx[0] : bx[3] - bx[1]) / dx);
     if (s.bodies[w.body].polygon) polygon_wall_span(A, s, w, along_x, a0, n);
+    // periodic x: a wall along x spans the period exactly (no corners to pass)
+    const long past = along_x && A.P.period_x > 0.0 ? 0 : w.layers;
     for (int k = 0; k < w.layers; ++k)
-      for (long t = -w.layers; t < n + w.layers; ++t) {
+      for (long t = -past; t < n + past; ++t) {
         const double a = a0 + (t + 0.5) * dx;
         double x = 0, y = 0;
         std::array<double, 2> nrm{};
@@ -148,7 +150,7 @@ void loaded_and_partners(const SolidAdder& A, const Scene& s, const MechanicalSp
       continue;
     double best = INFINITY;
     for (std::size_t j = 0; j < n_body; ++j) {
-      const double d = std::hypot(P.x[0][j] - P.x[0][i], P.x[1][j] - P.x[1][i]);
+      const double d = std::hypot(P.sep(0, j, i), P.x[1][j] - P.x[1][i]);
       if (d < best - 1e-12 * A.dx) best = d, F.partner[i] = std::int32_t(j);
     }
   }

@@ -9,7 +9,7 @@ namespace {
 // coupling.quasi_static (r: the coupling object, whose time-scaling keys it excludes).
 QuasiStatic read_quasi_static(const JsonReader& r) {
   const JsonReader q = r.object("quasi_static");
-  q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps"});
+  q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps", "split"});
   QuasiStatic qs;
   qs.eta = q.number("eta", "the relaxation's viscous damping factor eta_d (-)", qs.eta);
   if (!(qs.eta >= 0.0 && qs.eta <= 1.0)) q.fail("eta", "expected 0 <= eta_d <= 1 (-)");
@@ -22,6 +22,10 @@ QuasiStatic read_quasi_static(const JsonReader& r) {
   qs.max_steps = q.integer("max_steps", "the most relaxation steps per macro step", 5000);
   if (!(qs.min_steps >= 1 && qs.max_steps >= qs.min_steps))
     q.fail("max_steps", "expected 1 <= min_steps <= max_steps");
+  const std::string split = q.string("split", "\"undrained\" or \"fixed_stress\"", "undrained");
+  if (split != "undrained" && split != "fixed_stress")
+    q.fail("split", "expected \"undrained\" or \"fixed_stress\", got \"" + split + "\"");
+  qs.fixed_stress = split == "fixed_stress";
   for (const char* k :
        {"adaptive_scaling", "time_scaling_max", "time_scaling_min", "mechanical_steps"})
     if (r.has(k))

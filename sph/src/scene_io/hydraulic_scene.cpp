@@ -215,7 +215,13 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
 
   read_water_materials(r, s, h);
   read_water_boundaries(r, s, h);
-  h.elevation_head = r.boolean("elevation_head", true);
+  if (r.has("elevation_head") && r.json().at("elevation_head").is_string()) {
+    if (r.string("elevation_head", "true, false or \"gravity\"") != "gravity")
+      r.fail("elevation_head", "expected true, false or \"gravity\"");
+    h.head_along_gravity = true;  // the vector is set once the mechanics is read (scene.cpp)
+  } else {
+    h.elevation_head = r.boolean("elevation_head", true);
+  }
   if (r.has("ponding")) read_ponding(r.object("ponding"), s, h);
   if (r.has("initial")) {
     const JsonReader in = r.object("initial");

@@ -355,11 +355,80 @@ void SceneReader::bodies() {
   }
 }
 
+namespace {
+
+// "periodic": {"axis": "x", "length_m"}: every body spans [x0, x0 + L] in x, no boundary or
+// wall on an x side (the period joins them), and the period holds three neighbour cells of the
+// largest search radius (2h plus the solid's skin). docs/sph-scenes.md, "Periodic scenes".
+void read_periodic(const JsonReader& r, Scene& s) {
+  const JsonReader p = r.object("periodic");
+  p.only({"axis", "length_m"});
+  if (p.string("axis", "the periodic axis (\"x\")", "x") != "x")
+    p.fail("axis", "expected \"x\" (only x can be periodic)");
+  const double L = req_positive(p, "length_m", "the period along x (m)");
+  const double x0 = s.bodies.front().box[0];
+  for (const BodySpec& b : s.bodies)
+    if (b.polygon || std::abs(b.box[0] - x0) > 1e-9 * L || std::abs(b.box[2] - x0 - L) > 1e-9 * L)
+      p.fail("length_m", "expected every body to be a rectangle spanning [" + std::to_string(x0) +
+                             ", x0 + length_m] in x (body \"" + b.name + "\" does not)");
+  for (const BoundarySpec& bc : s.boundaries)
+    if (bc.side == Side::x_min || bc.side == Side::x_max)
+      r.object("boundaries").fail(bc.name, "a boundary on an x side of a scene periodic in x");
+  double skin = 0.0;
+  if (s.mechanical) {
+    for (const WallSpec& w : s.mechanical->walls)
+      if (w.side == Side::x_min || w.side == Side::x_max)
+        r.object("mechanical").fail("walls", "a wall on an x side of a scene periodic in x");
+    skin = std::max(0.0, s.mechanical->skin_over_dx) * s.dx;
+  }
+  const double radius = 2.0 * s.h_ratio * s.dx + skin;
+  if (L < 3.0 * radius)
+    p.fail("length_m", "expected a period of at least three search radii, " +
+                           std::to_string(3.0 * radius) +
+                           " m (2h + skin = " + std::to_string(radius) + " m)");
+  s.periodic_L = L;
+  s.periodic_x0 = x0;
+}
+
+// hydraulic.elevation_head "gravity": the elevation term -rho_l g . x along the mechanical
+// gravity, whose magnitude must be the water's g (the flow law's gamma_w = rho_l g).
+void head_along_gravity(const JsonReader& r, Scene& s) {
+  HydraulicSpec& h = *s.hydraulic;
+  const JsonReader hr = r.object("hydraulic");
+  if (!s.mechanical)
+    hr.fail("elevation_head", "\"gravity\" needs the mechanical physics and its gravity_m_s2");
+  const auto& g = s.mechanical->gravity;
+  const double gn = std::hypot(g[0], g[1]);
+  if (!(gn > 0.0))
+    hr.fail("elevation_head", "\"gravity\" needs a non-zero mechanical.gravity_m_s2 (m/s^2)");
+  if (std::abs(gn - h.g) > 1e-9 * h.g)
+    hr.fail("g_m_s2", "expected the magnitude of mechanical.gravity_m_s2, " + std::to_string(gn) +
+                          " m/s^2, with elevation_head \"gravity\"");
+  h.head_gradient = {-h.rho_l * g[0], -h.rho_l * g[1]};
+}
+
+// coupling.quasi_static.split "fixed_stress": its storage is the thaw-elastic law's mv, carried
+// by the implicit water step.
+void check_fixed_stress(const JsonReader& r, const Scene& s) {
+  bool thaw = false;
+  if (s.mechanical)
+    for (const MechMaterialSpec& m : s.mechanical->materials)
+      thaw = thaw || m.type == MechMaterialSpec::Type::thaw_elastic;
+  if (!s.hydraulic || s.hydraulic->integrator != WaterIntegrator::implicit || !thaw)
+    r.object("coupling")
+        .object("quasi_static")
+        .fail("split",
+              "\"fixed_stress\" needs the implicit water (hydraulic.integrator "
+              "\"implicit\") and a thaw-elastic material (its mv is the storage)");
+}
+
+}  // namespace
+
 Scene scene_from_json(const json& j, const std::string& file, const SceneOverrides& ov) {
   const JsonReader r(j, file);
   r.only({"name", "description", "dimension", "dx_m", "h_over_dx", "physics", "materials", "bodies",
           "boundaries", "thermal", "hydraulic", "mechanical", "coupling", "initial", "time",
-          "outputs", "reference"});
+          "outputs", "reference", "periodic"});
   Scene s;
   s.file = file;
   s.dir = std::filesystem::path(file).parent_path().string();
@@ -387,6 +456,10 @@ Scene scene_from_json(const json& j, const std::string& file, const SceneOverrid
   if (r.has("reference")) sr.reference();
   sr.coupling();
   sr.integrator_checks();
+  if (r.has("periodic")) read_periodic(r, s);
+  if (s.hydraulic && s.hydraulic->head_along_gravity) head_along_gravity(r, s);
+  if (s.coupling && s.coupling->quasi_static && s.coupling->quasi_static->fixed_stress)
+    check_fixed_stress(r, s);
   if (!ov.vtu) s.vtu_interval_s = -1.0;
   return s;
 }

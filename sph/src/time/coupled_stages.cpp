@@ -25,7 +25,9 @@ SolidLink::SolidLink(Model& model, RunResult& res)
       F(mech.fields()),
       W(model.hydro.get()),
       st(res.coupled),
-      undrained(W && s.hydraulic->integrator == WaterIntegrator::implicit),
+      fixed_stress(W && s.hydraulic->integrator == WaterIntegrator::implicit && cs.quasi_static &&
+                   cs.quasi_static->fixed_stress),
+      undrained(W && s.hydraulic->integrator == WaterIntegrator::implicit && !fixed_stress),
       mirrors(mirror_map(model.P(), s.dx)),
       T_old(model.P().n_real),
       div(model.P().n_real, 0.0) {
@@ -200,7 +202,7 @@ class Geometry final : public Stage {
     sync_positions(c.m, l_.mirrors);
     double moved2 = 0.0;
     for (std::size_t i = 0; i < P.n_real; ++i) {
-      const double ex = P.x[0][i] - ls.x_geom[0][i], ey = P.x[1][i] - ls.x_geom[1][i];
+      const double ex = P.wrap_dx(P.x[0][i] - ls.x_geom[0][i]), ey = P.x[1][i] - ls.x_geom[1][i];
       moved2 = std::max(moved2, ex * ex + ey * ey);
     }
     if (moved2 > std::pow(l_.cs.geometry_refresh_over_dx * l_.s.dx, 2)) {

@@ -88,6 +88,7 @@ void build_coupled(Model& m) {
   s->kernel = m.kernel;
   Particles<2>& Q = s->built.P;
   Q.allocate_thermal();
+  Q.period_x = P.period_x, Q.period_x0 = P.period_x0;
   for (std::size_t i = 0; i < P.n_real; ++i) {
     Q.add(P.pos(i), P.V[i], Kind::real, -1, P.material[i]);
     Q.T[i] = P.T[i];

@@ -33,7 +33,8 @@ class SolidLink {
   MechFields& F;
   HydraulicKernel* W;
   CoupledStats& st;
-  const bool undrained;  // implicit water: the undrained split
+  const bool fixed_stress;  // quasi-static split "fixed_stress" (implicit water)
+  const bool undrained;     // implicit water: the undrained split (not with fixed_stress)
   const MirrorMap mirrors;
   std::vector<double> und, T_old, div;
   std::size_t fprobe = 0;  // the failure monitor's particle

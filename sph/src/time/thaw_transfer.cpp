@@ -57,6 +57,7 @@ class ThawTransfer final : public Stage {
     const ThawTransferStats s =
         transfer_at_thaw(l_.F, W.pl, W.frozen, P.V, sigma0_, P.material, P.n_real);
     hold_frozen(P);
+    if (l_.fixed_stress) skeleton_storage(P);
     for (std::size_t i = 0; i < P.n_real; ++i) W.pl_prev[i] = W.pl[i];
     l_.pl_to_solid();
     total_.count += s.count;
@@ -75,6 +76,18 @@ class ThawTransfer final : public Stage {
       if (t == ThawState::thawed) continue;
       if (l_.undrained && i < l_.und.size()) l_.und[i] = 0.0;
       if (t == ThawState::frozen) W.pl[i] = 0.0;
+    }
+  }
+  // The fixed-stress split: a thawed particle's water storage includes its skeleton's
+  // oedometric compressibility mv (at constant total stress, d eps_v = mv d pl).
+  void skeleton_storage(const Particles<2>& P) {
+    HydraulicKernel& W = *l_.W;
+    W.skeleton_storage.assign(P.n_real, 0.0);
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      const int mat = P.material[i];
+      if (std::isnan(sigma0_[std::size_t(mat)])) continue;
+      if (thaw_state(l_.F.state[i]) == ThawState::thawed)
+        W.skeleton_storage[i] = l_.s.mechanical->materials[std::size_t(mat)].mv_thawed;
     }
   }
   void finish(LoopContext& c) override {

@@ -52,13 +52,17 @@ StageList make_stages(LoopContext& c) {
     if (m.hydro) heat = with_heat_to_water(std::move(heat));
     add(L.step, std::move(heat), solid ? &st.t_heat : nullptr);
   }
+  // the fixed-stress split runs the water before the solid, which relaxes at its pressures
+  const bool water_first = solid && solid->fixed_stress;
   if (solid) {
     if (solid->undrained) add(L.step, undrained_begin_stage(*solid), nullptr);
     if (solid->W && has_thaw_elastic(m.scene)) add(L.step, thaw_transfer_stage(*solid), nullptr);
+    if (water_first) add(L.step, water_stage(solid), &st.t_water);
     add(L.step, m.scene.coupling->quasi_static ? relaxation_stage(*solid) : substeps_stage(*solid),
         &st.t_mech);
   }
-  if (m.hydro) add(L.step, water_stage(solid), solid ? &st.t_water : &m.hydro->wall_s);
+  if (m.hydro && !water_first)
+    add(L.step, water_stage(solid), solid ? &st.t_water : &m.hydro->wall_s);
   if (solid) {
     add(L.step, geometry_stage(*solid), &st.t_geom);
     add(L.after, monitors_stage(*solid), nullptr);

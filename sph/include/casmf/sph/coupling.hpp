@@ -45,6 +45,10 @@ struct QuasiStatic {
   double alpha = 0.8;   // Cundall's local damping (-)
   double v_tol = 1e-3;  // m/s on the relaxation clock
   long min_steps = 10, max_steps = 5000;
+  // split "fixed_stress" (implicit water): the water step first, with the thawed skeleton's
+  // compressibility mv in its storage and no volume-change source, then the relaxation drained
+  // at the new pressures (docs/thaw-mechanism.md section 15); default the undrained split
+  bool fixed_stress = false;
 };
 
 struct CouplingSpec {

@@ -75,6 +75,8 @@ class HydraulicKernel {
   std::vector<std::uint8_t> fixed;
   std::vector<double> phase_rate;  // per real particle, 1/s
   const double* div_vs = nullptr;  // per real particle, 1/s (mechanics); null: rigid
+  // the fixed-stress split's skeleton storage per real particle (1/Pa, added to C); empty: none
+  std::vector<double> skeleton_storage;
   double inflow_volume = 0.0;      // water volume in through drained faces, m^3 per m
   double stored_volume = 0.0;      // sum of V C dpl, m^3 per m
   long sweeps_done = 0;

@@ -1,6 +1,7 @@
 // Scene keys of the "hydraulic" physics (pore water, docs/sph-model.md section 5), read from the
 // scene's "hydraulic" object by read_hydraulic (docs/sph-scenes.md, "Hydraulic physics").
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,8 +74,17 @@ struct HydraulicSpec {
   // false: pl is the excess over hydrostatic and the head has no elevation term (verification
   // problems that leave out the water's weight); the flow law keeps gamma_w
   bool elevation_head = true;
+  // "elevation_head": "gravity": the elevation term of the head is -rho_l g . x along the
+  // mechanical gravity vector g (set by the scene reader from mechanical.gravity_m_s2), so that
+  // on a strip under tilted gravity the head falls along the strip (docs/sph-scenes.md)
+  bool head_along_gravity = false;
+  std::array<double, 2> head_gradient{0.0, 0.0};  // d(elevation term)/dx, /dy (Pa/m)
   double gamma_w() const { return rho_l * g; }
-  double head_gamma() const { return elevation_head ? gamma_w() : 0.0; }
+  // the y and x coefficients of the elevation term (Pa/m)
+  double head_gamma() const {
+    return head_along_gravity ? head_gradient[1] : elevation_head ? gamma_w() : 0.0;
+  }
+  double head_gamma_x() const { return head_along_gravity ? head_gradient[0] : 0.0; }
 };
 
 }  // namespace casmf::sph

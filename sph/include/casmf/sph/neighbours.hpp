@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "casmf/sph/particles.hpp"
@@ -27,12 +29,17 @@ struct NeighbourList {
 };
 
 // Cells of side `radius` over the particles' bounding box, with the particles sorted by cell
-// (a counting sort, stable in particle index).
+// (a counting sort, stable in particle index). Periodic in x (P.period_x > 0): the cells tile
+// [x0, x0 + L) in x with side L / nc >= radius, the cell columns wrap, and distances are to the
+// nearest image; the period must hold three cells (the scene reader checks it,
+// docs/sph-scenes.md "Periodic scenes"), so that no cell is visited twice.
 template <int D>
 struct CellGrid {
   std::array<double, D> lo;
   std::array<long, D> nc;
   double radius = 0.0;
+  double cell_x = 0.0;  // the cells' side along x (radius unless periodic)
+  bool periodic = false;
   std::vector<std::int64_t> start;  // particles of cell c: sorted[start[c] .. start[c+1])
   std::vector<std::int32_t> sorted;
 
@@ -42,6 +49,17 @@ struct CellGrid {
       const auto [a, b] = std::minmax_element(P.x[m].begin(), P.x[m].end());
       lo[m] = *a;
       nc[m] = std::max(1L, long(std::floor((*b - lo[m]) / radius)) + 1);
+    }
+    cell_x = radius;
+    periodic = P.period_x > 0.0;
+    if (periodic) {
+      lo[0] = P.period_x0;
+      nc[0] = std::max(1L, long(std::floor(P.period_x / radius)));
+      cell_x = P.period_x / double(nc[0]);
+      if (nc[0] < 3)
+        throw std::runtime_error("periodic x: the period " + std::to_string(P.period_x) +
+                                 " m holds fewer than three neighbour cells of " +
+                                 std::to_string(radius) + " m");
     }
     long ncell = 1;
     for (int m = 0; m < D; ++m) ncell *= nc[m];
@@ -59,7 +77,8 @@ struct CellGrid {
   std::array<long, D> cell_of(const Particles<D>& P, std::size_t i) const {
     std::array<long, D> c;
     for (int m = 0; m < D; ++m)
-      c[m] = std::min(nc[m] - 1, long(std::floor((P.x[m][i] - lo[m]) / radius)));
+      c[m] = std::clamp(long(std::floor((P.x[m][i] - lo[m]) / (m == 0 ? cell_x : radius))), 0L,
+                        nc[m] - 1);
     return c;
   }
   long flat(const std::array<long, D>& c) const {
@@ -79,6 +98,7 @@ struct CellGrid {
       bool inside = true;
       for (int m = 0; m < D; ++m) {
         cc[m] = c[m] + d[m];
+        if (m == 0 && periodic) cc[m] = (cc[m] + nc[m]) % nc[m];
         inside = inside && cc[m] >= 0 && cc[m] < nc[m];
       }
       if (inside) {
@@ -88,7 +108,7 @@ struct CellGrid {
           if (std::size_t(j) == i) continue;
           double s = 0.0;
           for (int m = 0; m < D; ++m) {
-            const double dx = P.x[m][j] - P.x[m][i];
+            const double dx = P.sep(m, std::size_t(j), i);
             s += dx * dx;
           }
           if (s < r2) f(j);

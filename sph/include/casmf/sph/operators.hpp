@@ -56,7 +56,7 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
     for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
       const std::int32_t j = L.index[k];
       Vec r;
-      for (int m = 0; m < D; ++m) r[m] = P.x[m][j] - P.x[m][i];
+      for (int m = 0; m < D; ++m) r[m] = P.sep(m, std::size_t(j), std::size_t(i));
       const double d = r.norm();
       const Vec g = -K.dWdr(d) / d * r;  // grad_i W_ij, points from i to j
       M += P.V[j] * r * g.transpose();
@@ -83,7 +83,7 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
     for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
       const std::int32_t j = L.index[k];
       Vec r;
-      for (int m = 0; m < D; ++m) r[m] = P.x[m][j] - P.x[m][i];
+      for (int m = 0; m < D; ++m) r[m] = P.sep(m, std::size_t(j), std::size_t(i));
       const double d = r.norm();
       const Vec g = Lc * (-K.dWdr(d) / d * r);
       for (int m = 0; m < D; ++m) G.gw[D * k + m] = P.V[j] * g[m];
@@ -113,7 +113,7 @@ PairGeometry<D> build_geometry(const Particles<D>& P, const NeighbourList& L,
     for (std::int64_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
       const std::int32_t j = L.index[k];
       Vec r;
-      for (int m = 0; m < D; ++m) r[m] = P.x[m][j] - P.x[m][i];
+      for (int m = 0; m < D; ++m) r[m] = P.sep(m, std::size_t(j), std::size_t(i));
       G.lw[k] = G.vf[k] * r.dot(B * r) / r.squaredNorm();
       Si += G.lw[k] * r;
     }
@@ -148,7 +148,7 @@ Eigen::Matrix<double, D, D> hessian(const Particles<D>& P, const NeighbourList& 
     Eigen::Matrix<double, D, 1> r;
     double gr = 0.0;
     for (int m = 0; m < D; ++m) {
-      r[m] = P.x[m][j] - P.x[m][i];
+      r[m] = P.sep(m, std::size_t(j), i);
       gr += g[m] * r[m];
     }
     const Eigen::Matrix<double, D, D> Dmn =

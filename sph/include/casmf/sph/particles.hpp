@@ -5,6 +5,7 @@
 // the scene. The kernels borrow these blocks and own no particle state (docs/sph-map.md).
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -46,6 +47,23 @@ struct Particles {
 
   std::size_t size() const { return V.size(); }
   std::size_t n_real = 0;  // real particles come first: indices [0, n_real)
+
+  // Periodic in x (scene key "periodic", docs/sph-scenes.md): positions stay in [x0, x0 + L)
+  // and every pair separation is the nearest image (docs/thaw-mechanism.md section 15).
+  // period_x = 0: not periodic, and wrap_dx returns its argument unchanged.
+  double period_x = 0.0, period_x0 = 0.0;
+  double wrap_dx(double d) const {
+    return period_x > 0.0 ? d - period_x * std::nearbyint(d / period_x) : d;
+  }
+  // x_j - x_i along axis m, the nearest image along a periodic x
+  double sep(int m, std::size_t j, std::size_t i) const {
+    return m == 0 ? wrap_dx(x[0][j] - x[0][i]) : x[m][j] - x[m][i];
+  }
+  double wrap_x(double x) const {
+    if (!(period_x > 0.0)) return x;
+    const double u = x - period_x0, w = u - period_x * std::floor(u / period_x);
+    return period_x0 + (w < period_x ? w : 0.0);
+  }
 
   std::size_t add(const std::array<double, D>& p, double vol, Kind k, int src, int mat) {
     for (int m = 0; m < D; ++m) x[m].push_back(p[m]);

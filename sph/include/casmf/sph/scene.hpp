@@ -86,6 +86,9 @@ struct Scene {
   std::vector<HeatMaterial> materials;
   std::vector<BodySpec> bodies;
   std::vector<BoundarySpec> boundaries;
+  // "periodic": {"axis": "x", "length_m": L}: periodic in x over [x0, x0 + L) (x0 the bodies'
+  // left side); 0: not periodic
+  double periodic_L = 0.0, periodic_x0 = 0.0;
   // physics
   bool thermal = true;  // heat is solved (false: T stays at its initial field)
   std::shared_ptr<const MechanicalSpec> mechanical;  // set when "mechanical" is in physics
