@@ -16,7 +16,8 @@ gtest_discover_tests(test_thaw DISCOVERY_TIMEOUT 120 TEST_PREFIX "thaw.")
 # The law thaw-elastic and the transfer at thaw (solver internals: sph/src on the include path).
 add_executable(test_thaw_solver ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_elastic_law.cpp
                                 ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_column_quick.cpp
-                                ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_periodic.cpp)
+                                ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_periodic.cpp
+                                ${CMAKE_CURRENT_SOURCE_DIR}/test_thaw_infinite_slope.cpp)
 target_link_libraries(test_thaw_solver PRIVATE GTest::gtest_main casmf_sph casmf_sph_verification)
 target_include_directories(test_thaw_solver PRIVATE ${CMAKE_SOURCE_DIR}/sph/src)
 target_compile_definitions(test_thaw_solver PRIVATE CASMF_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
