@@ -373,7 +373,9 @@ void read_periodic(const JsonReader& r, Scene& s) {
                              ", x0 + length_m] in x (body \"" + b.name + "\" does not)");
   for (const BoundarySpec& bc : s.boundaries)
     if (bc.side == Side::x_min || bc.side == Side::x_max)
-      r.object("boundaries").fail(bc.name, "a boundary on an x side of a scene periodic in x");
+      r.fail("boundaries",
+             "boundary \"" + bc.name +
+                 "\" sits on an x side of a scene periodic in x (the period joins them)");
   double skin = 0.0;
   if (s.mechanical) {
     for (const WallSpec& w : s.mechanical->walls)
