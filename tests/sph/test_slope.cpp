@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "casmf/io/input_error.hpp"
@@ -257,6 +258,66 @@ TEST(Slope, QuasiStaticRelaxationSettlesFrozenAndFindsNoEquilibriumOnceTheSurfac
                         "mechanical_steps", "dt_h_max_s"})
     j["coupling"].erase(k);
   expect_rejected(j, "dt_h_max_s");
+}
+
+// coupling.quasi_static with ke_decay: a relaxation that reaches max_steps is a loss of
+// equilibrium only if its kinetic energy has not halved over its second half. On the tiny slope
+// (30.5 deg, the thawed surface ponded: seepage parallel to the face) the closed form's factor
+// of safety of the thawed surface is FS = (gamma' / gamma_sat) tan phi' / tan beta with
+// tan phi' = M / sqrt 3 (docs/thaw-mechanism.md 11.1): 1.27 with M = 3 x 0.87 and 0.106 with
+// M = 0.87 / 4. The first must never be counted as lost, the second from its first macro step.
+TEST(Slope, QuasiStaticEnergyDecaySeparatesAStableFromAnUnstableThawedSlope) {
+  auto run_with = [](double M, double end_s, bool along_slope) {
+    json mat = test::read_data_json("params/table5_clay.json");
+    mat["M"] = M;
+    const std::string file = (std::filesystem::temp_directory_path() /
+                              ("casmf_test_slope_M" + std::to_string(M) + ".json"))
+                                 .string();
+    std::ofstream(file) << mat.dump();
+    json j = tiny();
+    for (const char* k : {"adaptive_scaling", "checkpoint_interval_s", "time_scaling_max",
+                          "time_scaling_min", "mechanical_steps"})
+      j["coupling"].erase(k);
+    j["coupling"]["quasi_static"] = {
+        {"alpha", 0.8}, {"eta", 0.1}, {"v_tol_m_s", 1e-3}, {"max_steps", 800}, {"ke_decay", 0.5}};
+    // the tiny slope's face: 12 m over 20.4 m, downwards to +x
+    if (along_slope) j["coupling"]["quasi_static"]["slide_direction"] = {20.4, -12.0};
+    j["mechanical"]["materials"]["soil"]["file"] = file;
+    j["time"]["end_s"] = end_s;
+    j["time"]["output_times_s"] = json::array({end_s});
+    auto m = build(j);
+    RunOptions ro;
+    ro.progress = false;
+    const RunResult r = run_with_references(*m, ro);
+    std::filesystem::remove(file);
+    return json::parse(r.summary).at("coupled").at("quasi_static");
+  };
+  const json strong = run_with(3 * 0.87, 4.0, false), weak = run_with(0.87 / 4, 2.0, false);
+  // measured along the slope only, the weak slope's loss is still a loss
+  const json weak_along = run_with(0.87 / 4, 2.0, true);
+  EXPECT_EQ(weak_along.at("unsettled_macro_steps").get<long>(), 1);
+  std::printf("FS 1.27: %s\nFS 0.106: %s\n", strong.dump().c_str(), weak.dump().c_str());
+  EXPECT_EQ(strong.at("unsettled_macro_steps").get<long>(), 0);
+  EXPECT_EQ(weak.at("unsettled_macro_steps").get<long>(), 1);
+  EXPECT_DOUBLE_EQ(weak.at("first_unsettled_s").get<double>(), 2.0);
+  const json& h = weak.at("history").at(0);
+  EXPECT_TRUE(h.at("lost").get<bool>());
+  EXPECT_GT(h.at("ke_end_over_half").get<double>(), 0.5);
+  // the decay test needs viscous damping; the region is an interval
+  json j = tiny();
+  for (const char* k :
+       {"adaptive_scaling", "time_scaling_max", "time_scaling_min", "mechanical_steps"})
+    j["coupling"].erase(k);
+  j["coupling"]["quasi_static"] = {{"ke_decay", 0.5}};
+  expect_rejected(j, "ke_decay");
+  j["coupling"]["quasi_static"] = {{"eta", 0.1}, {"region_x_m", {5.0, 1.0}}};
+  expect_rejected(j, "region_x_m");
+  // the slide direction: a non-zero vector, and only for the decay test
+  j["coupling"]["quasi_static"] = {{"eta", 0.1}, {"slide_direction", {0.86, -0.51}}};
+  expect_rejected(j, "slide_direction");
+  j["coupling"]["quasi_static"] = {
+      {"eta", 0.1}, {"ke_decay", 0.5}, {"slide_direction", {0.0, 0.0}}};
+  expect_rejected(j, "slide_direction");
 }
 
 // The clock-matched scenes (docs/slope-scenes.md, "The thermal clock") build, at dx 1.2 to keep it

@@ -61,6 +61,17 @@ json hydraulic_section(const Model& m) {
   return h;
 }
 
+// The macro steps whose relaxation reached max_steps (coupling.quasi_static).
+json relaxation_history(const CoupledStats& c) {
+  json h = json::array();
+  for (const auto& r : c.qs_history)
+    h.push_back({{"t_s", r.t},
+                 {"v_max_m_s", r.v_max},
+                 {"ke_end_over_half", num(r.ke_ratio)},
+                 {"lost", r.lost}});
+  return h;
+}
+
 json coupled_section(const Model& m, const RunResult& res) {
   const CoupledStats& c = res.coupled;
   const CouplingSpec& cs = *m.scene.coupling;
@@ -97,7 +108,11 @@ json coupled_section(const Model& m, const RunResult& res) {
         {"relaxation_steps_mean", res.steps > 0 ? double(c.mech_steps) / double(res.steps) : 0.0},
         {"relaxation_steps_max", c.qs_steps_max},
         {"unsettled_macro_steps", c.qs_unsettled},
-        {"first_unsettled_s", num(c.qs_first_unsettled_t)}};
+        {"first_unsettled_s", num(c.qs_first_unsettled_t)},
+        {"ke_decay", qs->ke_decay},
+        {"converging_macro_steps", c.qs_converging},
+        {"first_converging_s", num(c.qs_first_converging_t)},
+        {"history", relaxation_history(c)}};
   if (cs.failure)
     j["failure"] = {{"probe", cs.failure->probe},
                     {"rate_m_s", cs.failure->rate},

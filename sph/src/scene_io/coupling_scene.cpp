@@ -1,6 +1,9 @@
 // The "coupling" object of a coupled scene (docs/sph-scenes.md, "Coupled scenes").
+#include <cmath>
+
 #include "casmf/sph/coupling.hpp"
 #include "scene_io/readers.hpp"
+#include "scene_io/scene_reader.hpp"
 
 namespace casmf::sph {
 
@@ -9,7 +12,8 @@ namespace {
 // coupling.quasi_static (r: the coupling object, whose time-scaling keys it excludes).
 QuasiStatic read_quasi_static(const JsonReader& r) {
   const JsonReader q = r.object("quasi_static");
-  q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps"});
+  q.only({"eta", "alpha", "v_tol_m_s", "min_steps", "max_steps", "ke_decay", "region_x_m",
+          "slide_direction"});
   QuasiStatic qs;
   qs.eta = q.number("eta", "the relaxation's viscous damping factor eta_d (-)", qs.eta);
   if (!(qs.eta >= 0.0 && qs.eta <= 1.0)) q.fail("eta", "expected 0 <= eta_d <= 1 (-)");
@@ -22,6 +26,27 @@ QuasiStatic read_quasi_static(const JsonReader& r) {
   qs.max_steps = q.integer("max_steps", "the most relaxation steps per macro step", 5000);
   if (!(qs.min_steps >= 1 && qs.max_steps >= qs.min_steps))
     q.fail("max_steps", "expected 1 <= min_steps <= max_steps");
+  qs.ke_decay = q.number("ke_decay", "the kinetic-energy ratio (end / half) of a loss (-)", 0.0);
+  if (!(qs.ke_decay >= 0.0 && qs.ke_decay <= 1.0))
+    q.fail("ke_decay", "expected 0 <= ke_decay <= 1");
+  // with Cundall's local damping alone a plastic flow at a constant speed keeps its energy, so
+  // the decay test needs the viscous part (docs/slope-scenes.md, "Loss of equilibrium")
+  if (qs.ke_decay > 0.0 && !(qs.eta > 0.0))
+    q.fail("ke_decay", "needs viscous damping: expected eta > 0 beside it");
+  if (q.has("region_x_m")) {
+    const auto x = scene_keys::point(q, "region_x_m", "[x0, x1] (m)");
+    if (!(x[0] < x[1])) q.fail("region_x_m", "expected [x0, x1] with x0 < x1 (m)");
+    qs.region_x0 = x[0], qs.region_x1 = x[1];
+  }
+  if (q.has("slide_direction")) {
+    const auto d =
+        scene_keys::point(q, "slide_direction", "[dx, dy], the direction of a slide (-)");
+    const double len = std::hypot(d[0], d[1]);
+    if (!(len > 0.0 && std::isfinite(len)))
+      q.fail("slide_direction", "expected a non-zero finite vector [dx, dy]");
+    if (!(qs.ke_decay > 0.0)) q.fail("slide_direction", "needs ke_decay beside it");
+    qs.slide_dir = {d[0] / len, d[1] / len};
+  }
   for (const char* k :
        {"adaptive_scaling", "time_scaling_max", "time_scaling_min", "mechanical_steps"})
     if (r.has(k))

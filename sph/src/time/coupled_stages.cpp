@@ -90,6 +90,7 @@ void SolidLink::finish(const LoopContext& c) {
   st.rebuilds = ls.rebuilds;
   st.qs_unsettled = ls.qs_unsettled, st.qs_steps_max = ls.qs_steps_max;
   st.qs_first_unsettled_t = ls.qs_first_unsettled_t;
+  st.qs_converging = ls.qs_converging, st.qs_first_converging_t = ls.qs_first_converging_t;
   st.failure_t = ls.failure_t, st.arrest_t = ls.arrest_t, st.rate_max = ls.rate_max;
 }
 
@@ -126,7 +127,9 @@ class SolidStage : public Stage {
 };
 
 // Quasi-static: relax to equilibrium at the macro step's end temperatures, the whole
-// temperature change in the first relaxation step and none after it.
+// temperature change in the first relaxation step and none after it. A relaxation that reaches
+// max_steps is a loss of equilibrium, or with ke_decay only if the kinetic energy of the region
+// has not decayed over its second half (docs/slope-scenes.md, "Loss of equilibrium").
 class Relaxation final : public SolidStage {
  public:
   using SolidStage::SolidStage;
@@ -140,12 +143,14 @@ class Relaxation final : public SolidStage {
     l_.mech.begin_relaxation(qs.eta, qs.alpha);
     long j = 0;
     bool settled = false;
+    double ke_half = NAN;
     if (thermal)
       for (std::size_t i = 0; i < n; ++i) F.T_n[i] = l_.T_old[i], F.T_np1[i] = P.T[i];
     for (; j < qs.max_steps; ++j) {
       l_.mech.step(c.dt_m);
       if (thermal && j == 0) std::copy(P.T.begin(), P.T.begin() + std::int64_t(n), F.T_n.begin());
-      if (j + 1 >= qs.min_steps && l_.mech.max_speed() < qs.v_tol) {
+      if (j + 1 == qs.max_steps / 2) ke_half = region(P).ke;
+      if (j + 1 >= qs.min_steps && region(P).v_max < qs.v_tol) {
         settled = true;
         ++j;
         break;
@@ -154,11 +159,46 @@ class Relaxation final : public SolidStage {
     l_.mech.end_relaxation();
     ls.mech_steps += j;
     ls.qs_steps_max = std::max(ls.qs_steps_max, j);
-    if (!settled) {
-      ++ls.qs_unsettled;
-      if (std::isnan(ls.qs_first_unsettled_t)) ls.qs_first_unsettled_t = ls.t + c.dt;
-    }
+    if (!settled) verdict(ls, c.dt, ke_half, region(P));
     end_step();
+  }
+
+ private:
+  struct Measure {
+    double v_max = 0.0, ke = 0.0;  // ke: along the slide direction if the scene gives one
+  };
+  // the fastest free real particle inside the region and the region's kinetic energy
+  Measure region(const Particles<2>& P) const {
+    const QuasiStatic& qs = *l_.cs.quasi_static;
+    const MechFields& F = l_.F;
+    Measure r;
+    double v2 = 0.0;
+    const auto& d = qs.slide_dir;
+    const bool along = d[0] != 0.0 || d[1] != 0.0;
+    for (std::size_t i = 0; i < P.n_real; ++i) {
+      if (F.mode[i] != MechMode::free || P.x[0][i] < qs.region_x0 || P.x[0][i] > qs.region_x1)
+        continue;
+      const double w2 = F.v[0][i] * F.v[0][i] + F.v[1][i] * F.v[1][i];
+      v2 = std::max(v2, w2);
+      const double vd = F.v[0][i] * d[0] + F.v[1][i] * d[1];
+      r.ke += 0.5 * F.m[i] * (along ? vd * vd : w2);
+    }
+    r.v_max = std::sqrt(v2);
+    return r;
+  }
+  void verdict(LoopState& ls, double dt, double ke_half, const Measure& end) {
+    const QuasiStatic& qs = *l_.cs.quasi_static;
+    const double ratio = ke_half > 0.0 ? end.ke / ke_half : NAN;
+    // a NaN ratio (no energy at half) is no evidence of decay: counted as a loss
+    const bool lost = !(qs.ke_decay > 0.0) || !(ratio <= qs.ke_decay);
+    l_.st.qs_history.push_back({ls.t + dt, end.v_max, ratio, lost});
+    if (lost) {
+      ++ls.qs_unsettled;
+      if (std::isnan(ls.qs_first_unsettled_t)) ls.qs_first_unsettled_t = ls.t + dt;
+    } else {
+      ++ls.qs_converging;
+      if (std::isnan(ls.qs_first_converging_t)) ls.qs_first_converging_t = ls.t + dt;
+    }
   }
 };
 

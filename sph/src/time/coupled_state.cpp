@@ -176,6 +176,8 @@ void save_checkpoint(const Model& m, const LoopState& ls, const std::string& pat
   w.add("loop.failure", std::vector<double>{ls.failure_t, ls.arrest_t, ls.rate_max});
   w.add("loop.quasi_static", std::vector<double>{double(ls.qs_unsettled), double(ls.qs_steps_max),
                                                  ls.qs_first_unsettled_t});
+  w.add("loop.quasi_static_converging",
+        std::vector<double>{double(ls.qs_converging), ls.qs_first_converging_t});
   w.add("heat.x", P.x[0]);
   w.add("heat.y", P.x[1]);
   w.add("heat.V", P.V);
@@ -235,6 +237,10 @@ LoopState load_checkpoint(Model& m, const std::string& path) {
   if (r.has("loop.quasi_static")) {  // absent in checkpoints written before the option
     r.get("loop.quasi_static", f, 3);
     ls.qs_unsettled = long(f[0]), ls.qs_steps_max = long(f[1]), ls.qs_first_unsettled_t = f[2];
+  }
+  if (r.has("loop.quasi_static_converging")) {  // absent before the ke_decay option
+    r.get("loop.quasi_static_converging", f, 2);
+    ls.qs_converging = long(f[0]), ls.qs_first_converging_t = f[1];
   }
   std::array<std::vector<double>, 2> x;
   r.get("heat.x", x[0], P.size());

@@ -23,6 +23,8 @@ struct LoopState {
   // relaxation steps of a macro step
   long qs_unsettled = 0, qs_steps_max = 0;
   double qs_first_unsettled_t = NAN;
+  long qs_converging = 0;  // reached max_steps, kinetic energy decaying (ke_decay)
+  double qs_first_converging_t = NAN;
 };
 
 // A mirror's position is its source reflected across one or two axis-aligned planes, found

@@ -73,10 +73,14 @@ class Progress {
     const Scene& s = m_.scene;
     const double eta = t > t_first_ ? el * (s.end_s - t) / (t - t_first_) : 0.0;
     const bool hours = s.end_s > 7200.0;  // long runs report simulated hours
+    // the rate on the simulated clock: wall seconds per simulated hour (or second)
+    const double per = t > t_first_ ? el / ((t - t_first_) / (hours ? 3600.0 : 1.0)) : 0.0;
     std::fprintf(stderr,
-                 "\rsph %s: t = %.4g / %.4g %s, %ld steps, %.3g particle-steps/s, ETA %.0f s   ",
+                 "\rsph %s: t = %.4g / %.4g %s, %ld steps, %.3g s wall per simulated %s, %.3g "
+                 "particle-steps/s, ETA %.0f s   ",
                  s.name.c_str(), hours ? t / 3600.0 : t, hours ? s.end_s / 3600.0 : s.end_s,
-                 hours ? "h" : "s", steps, double(steps - steps_first_) * m_.P().n_real / el, eta);
+                 hours ? "h" : "s", steps, per, hours ? "h" : "s",
+                 double(steps - steps_first_) * m_.P().n_real / el, eta);
   }
 
  private:

@@ -5,6 +5,7 @@
 // S = dt_h / (N_m dt_m) is the time scaling of the quasi-static mechanics (S <= 1: real time,
 // the sub-step count grows to ceil(dt_h / dt_m)); every time a user sees is the macro clock.
 #pragma once
+#include <array>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -40,11 +41,20 @@ struct FailureMonitor {
 // steps of dt_m (every particle damped: local alpha, viscous eta) until its fastest particle is
 // slower than v_tol, at least min_steps and at most max_steps. No time scaling enters: the answer
 // is the equilibrium path, and a macro step that does not settle marks a loss of equilibrium.
+// With ke_decay, a macro step that reaches max_steps is a loss of equilibrium only if its
+// kinetic energy has not decayed over the second half of the relaxation (E_end > ke_decay
+// E_half); one that decays is "converging" (a slow relaxation near the limit, or a thaw collapse
+// still settling). The speed and the energy are those of the particles inside region (x, m).
 struct QuasiStatic {
   double eta = 0.0;     // viscous damping factor eta_d (-), as in the gravity stage
   double alpha = 0.8;   // Cundall's local damping (-)
   double v_tol = 1e-3;  // m/s on the relaxation clock
   long min_steps = 10, max_steps = 5000;
+  double ke_decay = 0.0;  // 0: every macro step that reaches max_steps is unsettled
+  double region_x0 = -INFINITY, region_x1 = INFINITY;  // m
+  // with a slide direction (unit vector), the decay test uses the kinetic energy of the velocity
+  // component along it: a slide moves along the slope, a thaw collapse mostly normal to it
+  std::array<double, 2> slide_dir = {0.0, 0.0};
 };
 
 struct CouplingSpec {

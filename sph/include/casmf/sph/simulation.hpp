@@ -89,6 +89,15 @@ struct CoupledStats {
   double t_heat = 0.0, t_water = 0.0, t_mech = 0.0, t_geom = 0.0, t_ckpt = 0.0;
   long qs_unsettled = 0, qs_steps_max = 0;  // quasi-static relaxation
   double qs_first_unsettled_t = NAN;
+  long qs_converging = 0;  // reached max_steps with the kinetic energy decaying (ke_decay)
+  double qs_first_converging_t = NAN;
+  // every macro step that reached max_steps: its end, the speed and the energy ratio E_end /
+  // E_half of its region, and whether it was a loss of equilibrium (not kept in checkpoints)
+  struct Relaxation {
+    double t, v_max, ke_ratio;
+    bool lost;
+  };
+  std::vector<Relaxation> qs_history;
   double failure_t = NAN, arrest_t = NAN, rate_max = 0.0;  // the failure monitor
   std::string restarted_from;
 };
