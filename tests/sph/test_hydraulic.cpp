@@ -182,6 +182,8 @@ TEST(Hydraulic, BadKeysRejectedWithClearMessages) {
   EXPECT_TRUE(has(m, "Kl_Pa") && has(m, "bulk modulus")) << m;
   m = message([](json& j) { j["hydraulic"]["kl"] = 1.0; });
   EXPECT_TRUE(has(m, "kl")) << m;
+  m = message([](json& j) { j["hydraulic"]["linear_solver"] = "lu"; });
+  EXPECT_TRUE(has(m, "hydraulic.linear_solver") && has(m, "bicgstab_ilu0")) << m;
   m = message([](json& j) { j["physics"] = {"thermal"}; });
   EXPECT_TRUE(has(m, "needs \"hydraulic\" in physics")) << m;
   m = message([](json& j) { j.erase("hydraulic"); });
@@ -324,6 +326,33 @@ TEST(Hydraulic, ExcessPressureDiffusionMatchesSeriesExplicitAndTpi) {
   // the printed eq. 76 storage (C p*_i / dt) scales the storage by (1 - alpha): it does not
   // converge to the series as the step shrinks
   EXPECT_GT(error("tpi", 5.0, "p_star"), 0.1);
+}
+
+TEST(Hydraulic, ImplicitLinearSolversAgree) {
+  // hydraulic.linear_solver: ILU(0) and the diagonal give the same pressures (tolerance 1e-10)
+  const ExcessColumn c;
+  std::unique_ptr<Model> m[2];
+  for (int k = 0; k < 2; ++k) {
+    json j = c.scene("implicit");
+    j["hydraulic"]["dt_max_s"] = 400.0;
+    j["hydraulic"]["linear_solver"] = k == 0 ? "bicgstab_diagonal" : "bicgstab_ilu0";
+    m[k] = model(j, 0.04);
+    run_quiet(*m[k]);
+  }
+  double d = 0.0, p = 0.0;
+  for (std::size_t i = 0; i < m[0]->P().n_real; ++i) {
+    d = std::max(d, std::abs(m[0]->hydro->pl[i] - m[1]->hydro->pl[i]));
+    p = std::max(p, std::abs(m[0]->hydro->pl[i]));
+  }
+  const LinearCounters &a = m[0]->hydro->linear, &b = m[1]->hydro->linear;
+  std::printf(
+      "max |pl_diag - pl_ilu0| = %.3g of %.3g Pa; its per solve %.1f (diag) %.1f (ILU(0))\n", d, p,
+      double(a.iterations) / a.solves, double(b.iterations) / b.solves);
+  EXPECT_GT(p, 0.0);
+  EXPECT_LT(d, 1e-8 * p);
+  EXPECT_EQ(a.solves, b.solves);
+  EXPECT_EQ(b.ilu_solves + b.direct_fallbacks, 0);
+  EXPECT_LE(b.iterations, a.iterations);
 }
 
 TEST(Hydraulic, ImplicitDiffusionHasNoStepLimitAndConvergesFirstOrder) {

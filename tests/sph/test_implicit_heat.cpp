@@ -118,6 +118,33 @@ TEST(ImplicitHeat, CoupledSlopeMatchesExplicitHeatAtACommonStep) {
   EXPECT_LT(d_u / u_max, 1e-3);  // measured 3.2e-5
 }
 
+TEST(ImplicitHeat, LinearSolversAgreeAndIlu0TakesFewerIterations) {
+  // time.linear_solver: BiCGSTAB with ILU(0) (kept over a step's Newton iterations) and with
+  // the diagonal solve the same systems to 1e-10, so the steps agree far inside newton_tol_K
+  const std::string rel = "scenes/neumann_freezing.json";
+  std::unique_ptr<Model> m[2];
+  for (int k = 0; k < 2; ++k) {
+    json j = test::read_data_json(rel);
+    j["time"]["integrator"] = "implicit";
+    j["time"]["dt_s"] = 1600.0;
+    j["time"]["end_s"] = 43200.0;
+    j["time"]["output_times_s"] = {43200.0};
+    j["time"]["linear_solver"] = k == 0 ? "bicgstab_diagonal" : "bicgstab_ilu0";
+    m[k] = run_json(j, rel);
+  }
+  const ImplicitHeatCounters &d = m[0]->heat_implicit, &u = m[1]->heat_implicit;
+  const double it_d = double(d.linear.iterations) / d.linear.solves;
+  const double it_u = double(u.linear.iterations) / u.linear.solves;
+  std::printf("max |T_diag - T_ilu0| = %.3g K; linear its per solve %.1f (diag) %.1f (ILU(0))\n",
+              max_difference(*m[0], *m[1]), it_d, it_u);
+  EXPECT_EQ(d.steps, 27);
+  EXPECT_EQ(u.steps, 27);
+  EXPECT_EQ(u.splits, 0);
+  EXPECT_EQ(u.linear.ilu_solves + u.linear.direct_fallbacks, 0);  // no fall-back
+  EXPECT_LT(max_difference(*m[0], *m[1]), 1e-8);
+  EXPECT_LT(2.0 * it_u, it_d);
+}
+
 TEST(ImplicitHeat, BadKeysAreRefused) {
   const std::string rel = "scenes/neumann_freezing.json";
   json j = test::read_data_json(rel);
@@ -128,6 +155,10 @@ TEST(ImplicitHeat, BadKeysAreRefused) {
   j["time"]["newton_tol_K"] = -1.0;
   test::expect_error_naming<InputError>([&] { scene_from_json(j, test::data_path(rel), {}); },
                                         "newton_tol_K");
+  j["time"]["newton_tol_K"] = 1e-6;
+  j["time"]["linear_solver"] = "cg";
+  test::expect_error_naming<InputError>([&] { scene_from_json(j, test::data_path(rel), {}); },
+                                        "linear_solver");
   json c = test::read_data_json("scenes/slope_tiny.json");
   c["time"]["integrator"] = "cvode";  // not for coupled scenes
   test::expect_error_naming<InputError>(

@@ -2,7 +2,7 @@
 // p^{n+1}, assembled as one sparse system over the real particles and solved once per step.
 // Mirrors enter through their sources (a head copy is phi_src, a drained mirror 2 pl_d - p_src),
 // so the matrix carries the boundary conditions exactly. The first-order correction E is linear
-// in phi and goes into the matrix too, which makes it non-symmetric (solve_sparse). Coupled
+// in phi and goes into the matrix too, which makes it non-symmetric (PairSystem). Coupled
 // to the explicit solid, the pressure's response to a step's volume change is bounded by the
 // storage, Kl/n per unit strain, which the solid's step already resolves
 // (Mechanics::set_pore_modulus); incompressible water has no such bound and is refused there
@@ -43,39 +43,56 @@ void HydraulicKernel::end_undrained(const std::vector<double>& p_star) {
   split_ = true;
 }
 
-namespace {
-
-// Held rows scaled like the free ones (by the mean free diagonal), so that their values do not
-// set |b|.
-void scale_held_rows(std::vector<Eigen::Triplet<double>>& trip,
-                     const std::vector<std::size_t>& held, Eigen::VectorXd& b, double dscale) {
-  for (std::size_t r = 0; r < held.size(); ++r) {
-    trip[held[r]] = Eigen::Triplet<double>(trip[held[r]].row(), trip[held[r]].col(), dscale);
-    b[trip[held[r]].row()] *= dscale;
+// phi_j = sig p_src + kap for pair q's particle j, with p_src an unknown unless it is held
+HydraulicKernel::PairLink HydraulicKernel::link(std::int32_t j) const {
+  const std::size_t n = P_.n_real;
+  const double gh = s_.head_gamma();
+  PairLink l{std::size_t(j), 1.0, 0.0};
+  if (std::size_t(j) < n) {
+    l.kap = gh * P_.x[1][j];
+  } else {
+    l.src = std::size_t(P_.source[j]);
+    if (mode_[j] == 2) {
+      l.sig = -1.0;
+      l.kap = 2.0 * drained_pl_[j] + gh * P_.x[1][j];
+    } else {
+      l.kap = gh * P_.x[1][l.src];
+    }
   }
+  if (fixed[l.src]) {
+    l.kap += l.sig * pl[l.src];
+    l.sig = 0.0;
+  }
+  return l;
 }
 
-}  // namespace
+// The system's pattern: every pair of a free row couples to its unknown, closed pairs (a thaw
+// front) included with a zero entry, so that the pattern stays while the front moves.
+void HydraulicKernel::prepare_system() {
+  const std::size_t n = P_.n_real;
+  cols_.assign(std::size_t(L_.offset[n]), -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fixed[i]) continue;
+    for (std::int64_t q = L_.offset[i]; q < L_.offset[i + 1]; ++q) {
+      const PairLink l = link(L_.index[q]);
+      if (l.sig != 0.0) cols_[std::size_t(q)] = std::int32_t(l.src);
+    }
+  }
+  system_.prepare(n, L_.offset, cols_);
+}
 
 void HydraulicKernel::implicit_step(double dt) {
   const std::size_t n = P_.n_real;
   const double gw = s_.gamma_w(), gh = s_.head_gamma();
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(std::size_t(L_.offset[n]) + n);
+  prepare_system();
   const auto nn = static_cast<Eigen::Index>(n);
   Eigen::VectorXd b(nn), guess(nn);
   std::vector<double> C(n, 0.0);
-  std::vector<std::size_t> held;  // triplets of the held (fixed) rows
   double diag_sum = 0.0;
   long free_rows = 0;
   for (std::size_t i = 0; i < n; ++i) {
     guess[Eigen::Index(i)] = pl[i];
-    if (fixed[i]) {
-      held.push_back(trip.size());
-      trip.emplace_back(Eigen::Index(i), Eigen::Index(i), 1.0);
-      b[Eigen::Index(i)] = pl[i];
-      continue;
-    }
+    if (fixed[i]) continue;  // the held rows once the scale is known
     C[i] = split_ ? split_C_[i] : storage(i);
     const double c = gw * C[i] / dt;
     double diag = c, rhs = c * pl[i] + gw * source(i);
@@ -86,44 +103,31 @@ void HydraulicKernel::implicit_step(double dt) {
       const double kj = k[j];
       const double A = ki + kj > 0.0 ? 4.0 * ki * kj / (ki + kj) * G_.lw[q] : 0.0;
       const double a = A - 2.0 * ki * (G_.gw[2 * q] * Sx + G_.gw[2 * q + 1] * Sy);
-      // phi_j = sig p_src + kap, with p_src an unknown unless it is held
-      std::size_t src = std::size_t(j);
-      double sig = 1.0, kap = 0.0;
-      if (std::size_t(j) < n) {
-        kap = gh * P_.x[1][j];
-      } else {
-        src = std::size_t(P_.source[j]);
-        if (mode_[j] == 2) {
-          sig = -1.0;
-          kap = 2.0 * drained_pl_[j] + gh * P_.x[1][j];
-        } else {
-          kap = gh * P_.x[1][src];
-        }
-      }
-      if (fixed[src]) {
-        kap += sig * pl[src];
-        sig = 0.0;
-      }
+      const PairLink l = link(j);
       diag += a;
-      rhs += a * (kap - gh * yi);
-      if (sig != 0.0) trip.emplace_back(Eigen::Index(i), Eigen::Index(src), -a * sig);
+      rhs += a * (l.kap - gh * yi);
+      if (l.sig != 0.0) system_.pair(q) -= a * l.sig;
     }
     if (diag == 0.0 && c == 0.0) {  // no storage and no open pair: pl stays (as in TPI)
       diag = 1.0;
       rhs = pl[i];
     }
-    trip.emplace_back(Eigen::Index(i), Eigen::Index(i), diag);
+    system_.diagonal(i) += diag;
     b[Eigen::Index(i)] = rhs;
     diag_sum += diag;
     ++free_rows;
   }
-  scale_held_rows(trip, held, b, free_rows > 0 ? diag_sum / double(free_rows) : 1.0);
-  SpMat Amat(nn, nn);
-  Amat.setFromTriplets(trip.begin(), trip.end());
-  Amat.makeCompressed();
+  // held rows scaled like the free ones, so that their values do not set |b|
+  const double dscale = free_rows > 0 ? diag_sum / double(free_rows) : 1.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (fixed[i]) {
+      system_.diagonal(i) = dscale;
+      b[Eigen::Index(i)] = pl[i] * dscale;
+    }
 
-  const Eigen::VectorXd x = solve_sparse(
-      Amat, b, guess, s_.linear_tolerance, linear, "the implicit pore-water system",
+  const Eigen::VectorXd x = system_.solve(
+      s_.linear_solver, b, guess, s_.linear_tolerance, true, linear,
+      "the implicit pore-water system",
       ": incompressible water in a domain without a drained boundary has no unique pressure; "
       "give a drained boundary or a water bulk modulus Kl_Pa");
 

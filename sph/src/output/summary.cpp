@@ -9,8 +9,9 @@ namespace casmf::sph {
 
 using nlohmann::json;
 
-json linear_summary(const LinearCounters& c) {
-  return {{"solves", c.solves},
+json linear_summary(const LinearCounters& c, LinearSolver method) {
+  return {{"method", name(method)},
+          {"solves", c.solves},
           {"iterations_mean", c.solves > 0 ? double(c.iterations) / double(c.solves) : 0.0},
           {"incomplete_lu_solves", c.ilu_solves},
           {"direct_fallbacks", c.direct_fallbacks},
@@ -38,7 +39,7 @@ json heat_section(const Model& m, const RunResult& res, json& j) {
         {"newton_iterations_max", c.newton_max},
         {"line_search_cuts", c.line_search_cuts},
         {"step_splits", c.splits},
-        {"linear_solver", linear_summary(c.linear)}};
+        {"linear_solver", linear_summary(c.linear, s.heat_linear_solver)}};
   }
   return j;
 }
@@ -57,7 +58,7 @@ json hydraulic_section(const Model& m) {
             {"inflow_kg_per_m", Min},
             {"mass_balance_error_kg_per_m", M1 - W.mass0 - Min}};
   if (s.hydraulic->integrator == WaterIntegrator::implicit)
-    h["linear_solver"] = linear_summary(W.linear);
+    h["linear_solver"] = linear_summary(W.linear, s.hydraulic->linear_solver);
   return h;
 }
 

@@ -13,6 +13,6 @@ namespace casmf::sph {
 std::string summary_json(const Model& m, const RunResult& res, const nlohmann::json& provenance);
 
 // A linear solver's counters in summary.json.
-nlohmann::json linear_summary(const LinearCounters& c);
+nlohmann::json linear_summary(const LinearCounters& c, LinearSolver method);
 
 }  // namespace casmf::sph

@@ -162,17 +162,28 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
   if (!root.has("hydraulic"))
     root.fail("hydraulic", "missing: the \"hydraulic\" physics needs a hydraulic object");
   const JsonReader r = root.object("hydraulic");
-  r.only({"elevation_head",  "integrator",
-          "alpha",           "sweeps",
-          "tpi_storage",     "Kl_Pa",
-          "g_m_s2",          "rho_l_kg_m3",
-          "Cs_u_1_Pa",       "negative_pressure_stabilisation",
-          "dT_tol_K",        "thaw_front_impermeable",
-          "shepard_every",   "cfl",
-          "dt_max_s",        "materials",
-          "boundaries",      "ponding",
-          "initial",         "reference",
-          "linear_tolerance"});
+  r.only({"elevation_head",
+          "integrator",
+          "alpha",
+          "sweeps",
+          "tpi_storage",
+          "Kl_Pa",
+          "g_m_s2",
+          "rho_l_kg_m3",
+          "Cs_u_1_Pa",
+          "negative_pressure_stabilisation",
+          "dT_tol_K",
+          "thaw_front_impermeable",
+          "shepard_every",
+          "cfl",
+          "dt_max_s",
+          "materials",
+          "boundaries",
+          "ponding",
+          "initial",
+          "reference",
+          "linear_tolerance",
+          "linear_solver"});
   HydraulicSpec h;
   const std::string integ = r.string("integrator", "\"tpi\", \"explicit\" or \"implicit\"", "tpi");
   if (integ != "tpi" && integ != "explicit" && integ != "implicit")
@@ -184,6 +195,11 @@ void read_hydraulic(const JsonReader& root, Scene& s) {
       r.number("linear_tolerance", "the relative residual of the implicit solve (-)", 1e-10);
   if (!(h.linear_tolerance > 0.0 && h.linear_tolerance < 1e-2))
     r.fail("linear_tolerance", "expected 0 < tolerance < 1e-2 (relative residual)");
+  const std::string ls =
+      r.string("linear_solver", "\"bicgstab_ilu0\" or \"bicgstab_diagonal\"", "bicgstab_ilu0");
+  if (!parse(ls, h.linear_solver))
+    r.fail("linear_solver",
+           "expected \"bicgstab_ilu0\" or \"bicgstab_diagonal\", got \"" + ls + "\"");
   h.alpha = r.number("alpha", "the TPI factor alpha (-)", 0.5);
   if (!(h.alpha >= 0.0 && h.alpha <= 1.0)) r.fail("alpha", "expected 0 <= alpha <= 1 (-)");
   h.sweeps = r.integer("sweeps", "TPI sweeps per step (>= 1)", 1);

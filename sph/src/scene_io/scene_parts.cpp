@@ -87,7 +87,7 @@ void SceneReader::time() {
   {
     const JsonReader t = req_object(r, "time", "the time object");
     t.only({"end_s", "integrator", "scheme", "rk3_factor", "cfl", "max_dT_K", "dt_s",
-            "newton_tol_K", "rtol", "atol_K", "output_times_s", "probe_interval_s",
+            "newton_tol_K", "linear_solver", "rtol", "atol_K", "output_times_s", "probe_interval_s",
             "vtu_interval_s"});
     s.end_s = ov.end_s ? *ov.end_s : req_positive(t, "end_s", "the end time (s)");
     const std::string integ =
@@ -106,6 +106,11 @@ void SceneReader::time() {
         t.number("newton_tol_K", "the implicit heat step's Newton tolerance (K)", 1e-6);
     if (!(s.newton_tol_K > 0.0 && s.newton_tol_K < 0.1))
       t.fail("newton_tol_K", "expected 0 < tolerance < 0.1 (K)");
+    const std::string ls =
+        t.string("linear_solver", "\"bicgstab_ilu0\" or \"bicgstab_diagonal\"", "bicgstab_ilu0");
+    if (!parse(ls, s.heat_linear_solver))
+      t.fail("linear_solver",
+             "expected \"bicgstab_ilu0\" or \"bicgstab_diagonal\", got \"" + ls + "\"");
     const std::string scheme = t.string("scheme", "\"euler\" or \"ssprk3\"", "euler");
     if (scheme != "euler" && scheme != "ssprk3")
       t.fail("scheme", "expected \"euler\" or \"ssprk3\", got \"" + scheme + "\"");

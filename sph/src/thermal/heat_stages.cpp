@@ -15,6 +15,7 @@ namespace casmf::sph {
 ImplicitHeatOptions implicit_heat_options(const Scene& s) {
   ImplicitHeatOptions o;
   o.newton_tol_K = s.newton_tol_K;
+  o.linear_solver = s.heat_linear_solver;
   return o;
 }
 
@@ -104,11 +105,12 @@ class BackwardEulerHeat final : public Stage {
   explicit BackwardEulerHeat(const Model& m) : o_(implicit_heat_options(m.scene)) {}
   void advance(LoopContext& c) override {
     Model& m = c.m;
-    implicit_heat_advance(m.P(), m.nbr, m.geom, *m.heat, c.dt, o_, m.heat_implicit);
+    implicit_heat_advance(m.P(), m.nbr, m.geom, *m.heat, c.dt, o_, m.heat_implicit, w_);
   }
 
  private:
   const ImplicitHeatOptions o_;
+  ImplicitHeatWorkspace w_;  // the system's pattern and preconditioner, step to step
 };
 
 // The heat stage, then the water's state at the new temperatures and the phase-change source

@@ -41,8 +41,9 @@ class HydraulicKernel {
                         const std::vector<std::uint8_t>& frozen_old, double dt);
   void explicit_step(double dt);
   void tpi_step(double dt);
-  // Backward Euler: every pair term at p^{n+1}, one sparse solve (BiCGSTAB, Jacobi then an
-  // incomplete LU, SparseLU if both stall); no step limit.
+  // Backward Euler: every pair term at p^{n+1}, one sparse solve (hydraulic.linear_solver:
+  // BiCGSTAB with ILU(0) or with the diagonal, then the fall-backs of solve_sparse); no step
+  // limit.
   void implicit_step(double dt);
   void shepard();
   // Largest stable explicit step C_CFL * min gamma_w C h^2 / k (docs/sph-model.md section 6.1,
@@ -92,6 +93,14 @@ class HydraulicKernel {
   void pairs(std::size_t i, const std::vector<double>& p, double& sumA, double& num, double& E,
              double* bA, double* bphi) const;
 
+  // phi_j = sig p_src + kap: pair particle j's head from an unknown p_src, or held (sig 0)
+  struct PairLink {
+    std::size_t src;
+    double sig, kap;
+  };
+  PairLink link(std::int32_t j) const;
+  void prepare_system();  // the implicit system's pattern (kept while the pairs stay)
+
   Particles<2>& P_;
   const NeighbourList& L_;
   const PairGeometry<2>& G_;
@@ -104,6 +113,8 @@ class HydraulicKernel {
   std::vector<double> work_, star_;
   std::vector<double> split_C_;  // storage at p^n of an undrained step (begin_undrained)
   bool split_ = false;           // the next implicit_step uses split_C_
+  PairSystem system_;            // implicit_step's matrix, pattern and preconditioner
+  std::vector<std::int32_t> cols_;
 };
 
 }  // namespace casmf::sph

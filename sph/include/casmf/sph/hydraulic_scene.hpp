@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "casmf/sph/linear_solver.hpp"
+
 #include "casmf/relations/permeability.hpp"
 
 namespace casmf::sph {
@@ -49,6 +51,7 @@ struct HydraulicSpec {
   int sweeps = 1;                   // TPI relaxation sweeps per step (rigid scenes)
   bool tpi_storage_pstar = false;   // true: the printed eq. 76 storage C p*_i / dt
   double linear_tolerance = 1e-10;  // implicit: relative residual of the linear solve
+  LinearSolver linear_solver = LinearSolver::bicgstab_ilu0;  // implicit
   double Kl = 0.0;  // water bulk modulus, Pa; 0: incompressible (TPI; implicit without mechanics)
   double g = 9.81;  // m/s^2
   double rho_l = 1000.0;  // kg/m^3 (gamma_w = rho_l g)

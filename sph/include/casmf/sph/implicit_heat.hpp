@@ -22,6 +22,16 @@ struct ImplicitHeatOptions {
   double newton_tol_K = 1e-6;  // converged when the full Newton correction is below this
   int max_iterations = 30;
   double linear_tolerance = 1e-10;
+  // BiCGSTAB with ILU(0), factorised at a step's first Newton iteration and kept for the later
+  // ones; or with the diagonal
+  LinearSolver linear_solver = LinearSolver::bicgstab_ilu0;
+};
+
+// Kept from step to step: the system's pattern (rebuilt when the neighbours change) and the
+// preconditioner.
+struct ImplicitHeatWorkspace {
+  PairSystem system;
+  std::vector<std::int32_t> cols;  // per pair, the unknown it couples to, or -1
 };
 
 struct ImplicitHeatCounters {
@@ -34,11 +44,11 @@ struct ImplicitHeatCounters {
 // P.T at T^n if Newton did not converge; on success P.T holds T^{n+1} (properties() not called).
 bool implicit_heat_step(Particles<2>& P, const NeighbourList& L, const PairGeometry<2>& G,
                         HeatKernel<2>& H, double dt, const ImplicitHeatOptions& o,
-                        ImplicitHeatCounters& c);
+                        ImplicitHeatCounters& c, ImplicitHeatWorkspace& w);
 
 // Advances by dt, halving a failed step; properties() is called at the end.
 void implicit_heat_advance(Particles<2>& P, const NeighbourList& L, const PairGeometry<2>& G,
                            HeatKernel<2>& H, double dt, const ImplicitHeatOptions& o,
-                           ImplicitHeatCounters& c);
+                           ImplicitHeatCounters& c, ImplicitHeatWorkspace& w);
 
 }  // namespace casmf::sph

@@ -115,10 +115,11 @@ struct Scene {
   double max_dT_K = 0.0;  // cap on |dT| per explicit step; <= 0: a quarter of the band width
                           // (implicit: a cap on the explicit-rate estimate only if > 0)
   HeatIntegrator integrator = HeatIntegrator::explicit_step;
-  double dt_s = 0.0;                      // the implicit heat step of rigid scenes (s)
-  double newton_tol_K = 1e-6;             // implicit heat: Newton correction at convergence
-  HeatScheme scheme = HeatScheme::euler;  // of the explicit integrator
-  double rk3_factor = 1.0;                // SSP-RK3 step as a multiple of the CFL step
+  double dt_s = 0.0;           // the implicit heat step of rigid scenes (s)
+  double newton_tol_K = 1e-6;  // implicit heat: Newton correction at convergence
+  LinearSolver heat_linear_solver = LinearSolver::bicgstab_ilu0;  // implicit heat
+  HeatScheme scheme = HeatScheme::euler;                          // of the explicit integrator
+  double rk3_factor = 1.0;  // SSP-RK3 step as a multiple of the CFL step
   double rtol = 1e-6, atol_K = 1e-8;
   std::vector<double> output_times;
   double probe_interval_s = 0.0;
