@@ -160,6 +160,59 @@ void heat_kernel_rates(const std::string& out, double secs) {
   write_file_atomic((std::filesystem::path(out) / "heat_kernel_rates.csv").string(), rates.str());
 }
 
+// The backward-Euler heat step on the freezing column of data/bench/heat_freezing_implicit.json
+// (5,400 particles, phase change) with each linear solver, at dt 100 s and 600 s, against the
+// explicit step (properties + rate) on the same particles: implicit_heat.csv in `out`.
+void implicit_heat_cost(const std::string& out) {
+  std::ostringstream csv;
+  csv.precision(6);
+  csv << "particles,dt_s,linear_solver,steps,ms_per_step,newton_per_step,linear_per_newton,"
+         "explicit_ms_per_step,explicit_steps_per_step\n";
+  BenchScene sc = load_bench_scene("heat_freezing_implicit");
+  double explicit_ms = 0.0;
+  {
+    auto m = sph::build_model(sph::scene_from_json(sc.j, sc.file, {}));
+    std::vector<double> r;
+    m->heat->properties();
+    m->heat->rate(r);
+    long reps = 0;
+    const auto t0 = Clock::now();
+    double el = 0.0;
+    for (; el < 0.5; ++reps) {
+      m->heat->properties();
+      m->heat->rate(r);
+      el = std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    explicit_ms = 1e3 * el / double(reps);
+  }
+  for (double dt : {100.0, 600.0})
+    for (const char* solver : {"bicgstab_diagonal", "bicgstab_ilu0"}) {
+      nlohmann::json j = sc.j;
+      j["time"]["dt_s"] = dt;
+      j["time"]["end_s"] = 60.0 * dt;
+      j["time"]["output_times_s"] = {60.0 * dt};
+      j["time"]["linear_solver"] = solver;
+      sph::SceneOverrides o;
+      o.vtu = false;
+      auto m = sph::build_model(sph::scene_from_json(j, sc.file, o));
+      sph::RunOptions ro;
+      ro.progress = false;
+      const sph::RunResult r = sph::run(*m, ro);
+      const auto& c = m->heat_implicit;
+      const double ms = 1e3 * r.wall_s / double(r.steps);
+      const double newton = double(c.newton_iterations) / double(c.steps);
+      const double lin = double(c.linear.iterations) / double(c.newton_iterations);
+      std::printf(
+          "implicit heat: %zu particles, dt %g s, %-17s %.2f ms a step (%.2f Newton its, %.1f "
+          "linear its each) = %.1f explicit steps (%.3f ms)\n",
+          m->P().n_real, dt, solver, ms, newton, lin, ms / explicit_ms, explicit_ms);
+      std::fflush(stdout);
+      csv << m->P().n_real << "," << dt << "," << solver << "," << r.steps << "," << ms << ","
+          << newton << "," << lin << "," << explicit_ms << "," << ms / explicit_ms << "\n";
+    }
+  write_file_atomic((std::filesystem::path(out) / "implicit_heat.csv").string(), csv.str());
+}
+
 int bench_sph(const std::vector<std::string>& argv) {
   const Args a = parse(argv, {"out", "seconds", "threads"}, {"full", "quick"});
   apply_threads(a);
@@ -171,6 +224,7 @@ int bench_sph(const std::vector<std::string>& argv) {
   write_file_atomic(path, work_precision_csv(rows));
   std::printf("written %s\n", path.c_str());
   heat_kernel_rates(out, secs);
+  implicit_heat_cost(out);
   // the figure: a script beside the code that wrote the data
   run_plot(std::string(CASMF_SPH_SCRIPTS_DIR) + "/plot_work_precision.py",
            {path, (std::filesystem::path(out) / "work_precision.png").string()});

@@ -14,12 +14,6 @@
 #include "casmf/sph/simulation.hpp"
 #include "ilu0_proto.hpp"
 
-#ifdef DRAFT
-namespace casmf::sph {  // the library's present step (old signature), for the comparison
-bool implicit_heat_step(Particles<2>&, const NeighbourList&, const PairGeometry<2>&, HeatKernel<2>&,
-                        double, const ImplicitHeatOptions&, ImplicitHeatCounters&);
-}
-#endif
 using namespace casmf::sph;
 // thread CPU time: the machine is shared, and wall time there counts the others' work
 struct Clock {
@@ -180,9 +174,8 @@ enum class Solver {
   cg_diag,
   cg_ichol,
   cg_ilu0,
-  legacy,
-  draft_diag,
-  draft_ilu0
+  library_diag,
+  library_ilu0
 };
 
 struct Variant {
@@ -364,9 +357,24 @@ int main(int argc, char** argv) {
   SceneOverrides o;
   o.vtu = false;
   auto m = build_model(load_scene(argv[1], o));
-  const double dt = m->scene.dt_s;
+  const double dt = m->scene.dt_s > 0.0 ? m->scene.dt_s : 600.0;
   auto& P = m->P();
   auto& H = *m->heat;
+  if (argc > 5 && std::string(argv[4]) == "water") {  // N implicit water steps of argv[5] s
+    auto& W = *m->hydro;
+    const double dtw = std::atof(argv[5]);
+    W.implicit_step(dtw);  // warm-up (and the pattern)
+    const long it0 = W.linear.iterations;
+    const auto t0 = Clock::now();
+    for (int s = 0; s < nsteps; ++s) W.implicit_step(dtw);
+    std::printf("water: %zu particles, dt %g s: %.3f ms per implicit step, %.1f linear its\n",
+                P.n_real, dtw, 1e3 * since(t0) / nsteps,
+                double(W.linear.iterations - it0) / nsteps);
+    double s = 0.0;
+    for (std::size_t i = 0; i < P.n_real; ++i) s += W.pl[i];
+    std::printf("water: sum pl %.12e Pa\n", s);
+    return 0;
+  }
   const std::vector<double> T0 = P.T;
   // the explicit step's cost on this scene: properties + rate + update
   {
@@ -385,11 +393,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::pair<std::string, Variant>> vs;
   auto add = [&](const std::string& n, Variant v) { vs.emplace_back(n, v); };
-  add("legacy implicit_heat_step", {Solver::legacy});
-#ifdef DRAFT
-  add("draft implicit_heat_step diag", {Solver::draft_diag});
-  add("draft implicit_heat_step ILU0", {Solver::draft_ilu0});
-#endif
+  add("library implicit_heat_step diag", {Solver::library_diag});
+  add("library implicit_heat_step ILU0", {Solver::library_ilu0});
   add("CSR base BiCGSTAB+diag 1e-10", {});
   add("fused residual", {Solver::bicgstab_diag, 1e-10, true});
   add("fused + tol 1e-8", {Solver::bicgstab_diag, 1e-8, true});
@@ -414,7 +419,7 @@ int main(int argc, char** argv) {
     Pattern pt = build_pattern(P, m->nbr);
     Times t;
     t.pattern = since(tp);
-    if (argc > 3 && argv[3][0] && nm == vs.front().first) {
+    if (argc > 3 && argv[3][0] && Tref.empty()) {
       LinearPart lp = assemble(pt, P, m->nbr, m->geom, H, dt);
       std::memcpy(pt.J.valuePtr(), lp.offv.data(), lp.offv.size() * sizeof(double));
       for (std::size_t i = 0; i < P.n_real; ++i)
@@ -429,23 +434,12 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     for (int s = 0; s < nsteps && ok; ++s) {
       std::vector<double> Tn(P.T.begin(), P.T.begin() + std::int64_t(P.n_real));
-      if (v.solver == Solver::legacy) {
-        ImplicitHeatOptions io;
-        io.newton_tol_K = m->scene.newton_tol_K;
-        ImplicitHeatCounters c;
-        const auto ts = Clock::now();
-        ok = implicit_heat_step(P, m->nbr, m->geom, H, dt, io, c);
-        t.solve += since(ts);
-        t.newton += c.newton_iterations;
-        t.linear += c.linear.iterations;
-        t.steps += ok;
-#ifdef DRAFT
-      } else if (v.solver == Solver::draft_diag || v.solver == Solver::draft_ilu0) {
+      if (v.solver == Solver::library_diag || v.solver == Solver::library_ilu0) {
         static ImplicitHeatWorkspace w;
         ImplicitHeatOptions io;
         io.newton_tol_K = m->scene.newton_tol_K;
-        io.linear_solver = v.solver == Solver::draft_diag ? LinearSolver::bicgstab_diagonal
-                                                          : LinearSolver::bicgstab_ilu0;
+        io.linear_solver = v.solver == Solver::library_diag ? LinearSolver::bicgstab_diagonal
+                                                            : LinearSolver::bicgstab_ilu0;
         ImplicitHeatCounters c;
         const auto ts = Clock::now();
         ok = implicit_heat_step(P, m->nbr, m->geom, H, dt, io, c, w);
@@ -453,7 +447,6 @@ int main(int argc, char** argv) {
         t.newton += c.newton_iterations;
         t.linear += c.linear.iterations;
         t.steps += ok;
-#endif
       } else {
         ok = step(*m, pt, S, v, dt, Tprev, t);
       }
