@@ -20,6 +20,16 @@ TEST(BenchScenes, HeatSquareBuildsNByN) {
   EXPECT_EQ(m->P().n_real, 144u);
 }
 
+TEST(BenchScenes, HeatFreezingImplicitBuildsTheColumn) {
+  // casmf bench sph's implicit heat figure: 30 x 180 particles, backward Euler by default ILU(0)
+  casmf::cli::BenchScene s = load_bench_scene("heat_freezing_implicit");
+  auto m = casmf::sph::build_model(casmf::sph::scene_from_json(s.j, s.file, {}));
+  EXPECT_EQ(m->P().n_real, 5400u);
+  EXPECT_EQ(m->scene.integrator, casmf::sph::HeatIntegrator::implicit);
+  EXPECT_EQ(m->scene.heat_linear_solver, casmf::sph::LinearSolver::bicgstab_ilu0);
+  EXPECT_DOUBLE_EQ(m->scene.dt_s, 600.0);
+}
+
 TEST(BenchScenes, ShearSquareMaterialIsAbsoluteAndBuilds) {
   casmf::cli::BenchScene s = load_bench_scene("shear_square");
   const std::string mat = s.j.at("mechanical").at("materials").at("m").at("file");
