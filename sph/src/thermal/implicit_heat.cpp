@@ -116,6 +116,18 @@ LinearPart assemble(const Particles<2>& P, const NeighbourList& L, const PairGeo
   return lp;
 }
 
+// The residual and capacities at T^n: the enthalpy change is 0 there and the capacities are the
+// kernel's (properties() at T^n), so no material is evaluated.
+void residual_at_start(const SpMatRow& off, const LinearPart& lp, const Eigen::VectorXd& Tn,
+                       const std::vector<double>& C_app, Eigen::VectorXd& F, Eigen::VectorXd& C) {
+  F = off * Tn;
+  for (Eigen::Index i = 0; i < Tn.size(); ++i) {
+    const bool held = lp.held[std::size_t(i)];
+    F[i] = held ? 0.0 : F[i] + lp.d0[i] * Tn[i] - lp.r0[i];
+    C[i] = held ? 0.0 : C_app[std::size_t(i)];
+  }
+}
+
 }  // namespace
 
 bool implicit_heat_step(Particles<2>& P, const NeighbourList& L, const PairGeometry<2>& G,
@@ -149,13 +161,8 @@ bool implicit_heat_step(Particles<2>& P, const NeighbourList& L, const PairGeome
     }
   };
 
-  // at T^n the enthalpy change is 0 and the capacities are the kernel's (properties() at T^n)
-  Eigen::VectorXd F = off * Tk;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto ii = Eigen::Index(i);
-    F[ii] = lp.held[i] ? 0.0 : F[ii] + lp.d0[ii] * Tk[ii] - lp.r0[ii];
-    Cd[ii] = lp.held[i] ? 0.0 : H.C_app[i];
-  }
+  Eigen::VectorXd F;
+  residual_at_start(off, lp, Tk, H.C_app, F, Cd);
   double fnorm = F.norm();
   bool converged = false;
   for (int it = 0; it < o.max_iterations; ++it) {
