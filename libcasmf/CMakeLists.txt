@@ -6,6 +6,7 @@ add_library(casmf
   src/return_mapping.cpp
   src/step_paths.cpp
   src/newton.cpp
+  src/log_return.cpp
   src/explicit_reference.cpp)
 add_library(casmf::casmf ALIAS casmf)
 target_include_directories(casmf PUBLIC

@@ -143,10 +143,13 @@ Pass check_active_set(Step& s, bool ok, bool hit_q0, double min_P, int iters, do
     return Pass::again;
   }
   if (!ok) {
+    out.iterations = iters;
     // Newton driven towards P = 0: the step collapses onto the apex (for example, segregation
     // heave unloading a lightly stressed, dilating sample).
-    if (!(min_P < 1e-3 && apex_return(s, true, out))) out.status = Status::failed;
-    out.iterations = iters;
+    if (min_P < 1e-3 && apex_return(s, true, out)) return Pass::ended;
+    // A compacting step onto a surface too small for the scaled unknowns: the same residual
+    // solved in ln P.
+    if (!small_surface_return(s, out)) out.status = Status::failed;
     return Pass::ended;
   }
   if (c.si && X[3] < 0.0) {
@@ -192,7 +195,7 @@ void lc_return(Step& s, StepResult& out) {
   }
   out.iterations = iters;
   if (!(X[2] >= 0.0) || !(E.R > 0.0)) {
-    out.status = Status::failed;
+    if (!small_surface_return(s, out)) out.status = Status::failed;
     return;
   }
   finish(s, X, E, full, Status::plastic, out);

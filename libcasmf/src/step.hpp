@@ -53,6 +53,9 @@ void finish(const Step& s, const double* X, const Linearised& E, bool full, Stat
 // LC plastic: Newton, with the SI mechanism and the Rowe corner switched until the active set
 // is consistent; fills out (status failed if no consistent solution).
 void lc_return(Step& s, StepResult& out);
+// LC plastic onto a surface small against the trial stress (compaction, SI inactive), solved in
+// ln P (log_return.cpp); false if it finds no solution of the residual within tolerance.
+bool small_surface_return(Step& s, StepResult& out);
 
 }  // namespace detail
 }  // namespace casmf
