@@ -186,15 +186,18 @@ void lc_return(Step& s, StepResult& out) {
   double X[4] = {s.el_p / c.pref, s.q_tr / c.pref, 0.0, s.dls0};
   const double X_tr[4] = {X[0], X[1], X[2], X[3]};
   Linearised E;
-  for (int pass = 0; pass < 6; ++pass) {
+  bool consistent = false;
+  for (int pass = 0; pass < 6 && !consistent; ++pass) {
     bool hit_q0 = false;
     const bool ok = newton(c, X, *s.opt, iters, E, min_P, hit_q0, &full);
     const Pass next = check_active_set(s, ok, hit_q0, min_P, iters, X, X_tr, E, out);
     if (next == Pass::ended) return;
-    if (next == Pass::consistent) break;
+    consistent = next == Pass::consistent;
   }
   out.iterations = iters;
-  if (!(X[2] >= 0.0) || !(E.R > 0.0)) {
+  // no consistent active set in six passes (the Rowe corner switching back and forth), or a
+  // solution with a negative multiplier: not an answer of the model
+  if (!consistent || !(X[2] >= 0.0) || !(E.R > 0.0)) {
     if (!small_surface_return(s, out)) out.status = Status::failed;
     return;
   }
