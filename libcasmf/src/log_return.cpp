@@ -189,6 +189,7 @@ bool small_surface_return(Step& s, StepResult& out) {
   if (s.si1 > 0.0 && s0_value(c, E) < s.si1) return false;
   finish(s, X, E, false, Status::plastic, out);
   out.state.R = E.R;
+  out.small_surface = true;
   out.step_factor = 0.7;
   return out.status != Status::failed;
 }

@@ -139,6 +139,7 @@ TEST(SmallSurface, TheLoosenedParticleAndItsSubsteps) {
   const StepInput in = thawed_step(test::voigt(-2e-3, 4e-4, 0.0, 1e-3));
   const StepResult r = m.integrate(n, in);
   ASSERT_EQ(r.status, Status::plastic);
+  EXPECT_TRUE(r.small_surface);
   EXPECT_EQ(check_equations(m, n, in, r, "e = 5.1"), 0);
   // the surface stays the size of p0* (Pa), not of the trial stress (kPa)
   EXPECT_LT(mean_p(r.state.sig), 2.0 * r.state.p0);

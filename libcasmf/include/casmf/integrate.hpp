@@ -60,6 +60,9 @@ struct StepResult {
   double Sr = 1.0;               // liquid saturation at n+1
   double pc = 0.0;               // pc(si) at n+1, Pa
   bool si_active = false;        // SI mechanism active in this step
+  // LC return onto a yield surface small against the trial stress, solved in ln P
+  // (docs/casmf-model.md, the return onto a small surface); status plastic
+  bool small_surface = false;
   Status status = Status::elastic;
   int iterations = 0;        // Newton iterations (all sub-steps)
   int substeps = 1;          // sub-steps used
