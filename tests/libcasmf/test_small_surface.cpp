@@ -131,12 +131,14 @@ TEST(SmallSurface, ThawedCompactingStepsSatisfyTheModel) {
   EXPECT_EQ(bad, 0);
 }
 
-// The state of the issue: a free-surface particle dilated to e = 5.1 with p0* = 5.8e-4 Pa, then
-// compressed (the step on which the sub-stepping failed).
-TEST(SmallSurface, TheLoosenedParticleAndItsSubsteps) {
+// Loosened particles like the issue's (e = 5.1, p0* = 5.8e-4 Pa), compressed and sheared: the
+// library before the small-surface return needed 8 sub-steps and 1,094 iterations on the first
+// step, and failed outright on the second (p0* = 1e-6 Pa). One step must satisfy the model and
+// agree with the same strain in 64 and 256 sub-steps (a converging discretisation).
+void loosened_particle_step(double p0, const Vec6& deps) {
   const CasmfModel m(test::table("table5_clay").params);
-  const MaterialState n = thawed_state(m, 5.8e-4, 5.1, 0.6, 0.5, 0.5);
-  const StepInput in = thawed_step(test::voigt(-2e-3, 4e-4, 0.0, 1e-3));
+  const MaterialState n = thawed_state(m, p0, 5.1, 0.6, 0.5, 0.0);
+  const StepInput in = thawed_step(deps);
   const StepResult r = m.integrate(n, in);
   ASSERT_EQ(r.status, Status::plastic);
   EXPECT_TRUE(r.small_surface);
@@ -144,7 +146,6 @@ TEST(SmallSurface, TheLoosenedParticleAndItsSubsteps) {
   // the surface stays the size of p0* (Pa), not of the trial stress (kPa)
   EXPECT_LT(mean_p(r.state.sig), 2.0 * r.state.p0);
   EXPECT_GT(mean_p(r.state.sig), 0.0);
-  // one step against the same strain in 64 and 256 sub-steps: a converging discretisation
   auto substepped = [&](int N) {
     MaterialState s = n;
     StepInput sub = in;
@@ -157,12 +158,26 @@ TEST(SmallSurface, TheLoosenedParticleAndItsSubsteps) {
     return s;
   };
   const MaterialState s64 = substepped(64), s256 = substepped(256);
-  std::printf("e = 5.1: p* %.6e / %.6e / %.6e Pa, p0* %.8e / %.8e / %.8e Pa (1 / 64 / 256 steps)\n",
-              mean_p(r.state.sig), mean_p(s64.sig), mean_p(s256.sig), r.state.p0, s64.p0, s256.p0);
-  EXPECT_NEAR(r.state.p0, s256.p0, 1e-4 * s256.p0);
+  std::printf(
+      "e = 5.1, p0* = %g Pa: p* %.6e / %.6e / %.6e Pa, p0* %.8e / %.8e / %.8e Pa "
+      "(1 / 64 / 256 steps), %d iterations\n",
+      p0, mean_p(r.state.sig), mean_p(s64.sig), mean_p(s256.sig), r.state.p0, s64.p0, s256.p0,
+      r.iterations);
+  // One step holds v at its start value in the hardening exponent A de_v^mp, A = v/(lambda0 -
+  // kappa) (docs/casmf-model.md, departures 4): ln p0* then differs from the sub-stepped one by
+  // about A de_v^mp dv/v = A de_v^mp de_v, to first order.
+  const CasmfParams& P = m.params();
+  const double dev = -(deps[0] + deps[1] + deps[2]);
+  const double bound = (1.0 + n.e) / (P.lambda0 - P.kappa) * (r.state.ev_p - n.ev_p) * dev;
+  EXPECT_LT(std::abs(std::log(r.state.p0 / s256.p0)), bound);
   EXPECT_NEAR(r.state.ev_p, s256.ev_p, 1e-3 * s256.ev_p);
   EXPECT_NEAR(mean_p(r.state.sig), mean_p(s256.sig), 0.05 * mean_p(s256.sig));
   EXPECT_NEAR(mean_p(s64.sig), mean_p(s256.sig), 0.01 * mean_p(s256.sig));
+}
+
+TEST(SmallSurface, TheLoosenedParticleAndItsSubsteps) {
+  loosened_particle_step(5.8e-4, test::voigt(-1e-2, 0.0, 0.0, 2e-2));
+  loosened_particle_step(1e-6, test::voigt(-3e-3, 2.4e-3, 0.0, 0.0));
 }
 
 // The solver applied where the scaled Newton converges (surfaces of 10 Pa to 100 kPa) finds the
