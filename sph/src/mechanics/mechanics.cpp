@@ -220,10 +220,10 @@ double Mechanics::update_stress(const std::vector<Vec6>& deps, const std::vector
   const bool thermal = !F_.T_n.empty();
   std::int64_t failed = -1;
   std::string message;
-  double c2_max = 0.0;
-#pragma omp parallel for schedule(static) \
-    reduction(max                         \
-              : c2_max) if (std::int64_t(N) > parallel_threshold)
+  double c2_max = 0.0, e_max = max_void_ratio_, deps_max = max_strain_increment_;
+  long apex = 0, small = 0;
+#pragma omp parallel for schedule(static) reduction(max : c2_max, e_max, deps_max) \
+    reduction(+ : apex, small) if (std::int64_t(N) > parallel_threshold)
   for (std::int64_t ii = 0; ii < std::int64_t(N); ++ii) {
     const std::size_t i = std::size_t(ii);
     if (!integrated(F_.mode[i])) continue;
@@ -248,11 +248,7 @@ double Mechanics::update_stress(const std::vector<Vec6>& deps, const std::vector
     in.elastic_only = elastic_stage_;
     const SolidStepOut r = laws_[P.material[i]]->integrate(st, in);
     F_.status[i] = std::uint8_t(r.status);
-    if (r.apex_reset) {
-#pragma omp atomic
-      ++apex_resets_;
-      continue;
-    }
+    deps_max = std::max(deps_max, in.deps.cwiseAbs().maxCoeff());
     if (r.status == Status::failed) {
 #pragma omp critical
       if (failed < 0 || ii < failed) {
@@ -266,7 +262,14 @@ double Mechanics::update_stress(const std::vector<Vec6>& deps, const std::vector
     }
     if (r.fields) F_.Sr[i] = r.Sr, F_.si[i] = r.si;
     if (!std::isnan(r.modulus)) c2_max = std::max(c2_max, r.modulus / F_.rho[i]);
+    apex += r.status == Status::apex;
+    small += r.small_surface;
+    e_max = std::max(e_max, st.e);
   }
+  apex_returns_ += apex;
+  small_surface_returns_ += small;
+  max_void_ratio_ = e_max;
+  max_strain_increment_ = deps_max;
   if (failed >= 0)
     throw std::runtime_error("casm-f integration failed (after libcasmf's sub-stepping) at step " +
                              std::to_string(step_) + ": " + message);

@@ -60,7 +60,10 @@ void Mechanics::save(CheckpointWriter& w) const {
   w.add("mech.step", std::int64_t{step_});
   w.add("mech.first", std::int64_t{first_ ? 1 : 0});
   w.add("mech.eta", eta_);
-  w.add("mech.apex_resets", std::int64_t{apex_resets_});
+  w.add("mech.apex_returns", std::int64_t{apex_returns_});
+  w.add("mech.small_surface_returns", std::int64_t{small_surface_returns_});
+  w.add("mech.max_void_ratio", max_void_ratio_);
+  w.add("mech.max_strain_increment", max_strain_increment_);
 }
 
 void Mechanics::load(const CheckpointReader& r) {
@@ -95,10 +98,14 @@ void Mechanics::load(const CheckpointReader& r) {
   step_ = long(step);
   first_ = first != 0;
   r.get("mech.eta", eta_);
-  if (r.has("mech.apex_resets")) {  // absent in older checkpoints
-    std::int64_t a = 0;
-    r.get("mech.apex_resets", a);
-    apex_resets_ = long(a);
+  if (r.has("mech.apex_returns")) {  // absent in older checkpoints
+    std::int64_t a = 0, b = 0;
+    r.get("mech.apex_returns", a);
+    r.get("mech.small_surface_returns", b);
+    apex_returns_ = long(a);
+    small_surface_returns_ = long(b);
+    r.get("mech.max_void_ratio", max_void_ratio_);
+    r.get("mech.max_strain_increment", max_strain_increment_);
   }
   // the neighbour list as it was built
   const auto now = P.x;

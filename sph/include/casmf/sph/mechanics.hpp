@@ -179,10 +179,13 @@ class Mechanics {
   }
   // the fastest free real particle (m/s)
   double max_speed() const;
-  // CASM-F steps that failed on a thawed particle whose p0* had fallen below kApexP0_Pa, and took
-  // sigma* = 0 (the yield surface shrunk onto the origin) instead of stopping the run
-  long apex_resets() const { return apex_resets_; }
-  static constexpr double kApexP0_Pa = 1.0;
+  // Particle-steps that ended at the apex (status apex) and on a small yield surface (the
+  // library's ln P return; docs/casmf-model.md), and the largest void ratio and strain-increment
+  // component seen so far (diagnostics of loosening free-surface particles).
+  long apex_returns() const { return apex_returns_; }
+  long small_surface_returns() const { return small_surface_returns_; }
+  double max_void_ratio() const { return max_void_ratio_; }
+  double max_strain_increment() const { return max_strain_increment_; }
   const MechFields& fields() const { return F_; }
   MechFields& fields() { return F_; }
   const MechTimers& timers() const { return T_; }
@@ -230,7 +233,8 @@ class Mechanics {
   const std::vector<double>* undrained_ = nullptr;
   double eta_ = 0.0;            // damping in force
   double local_damping_ = 0.0;  // Cundall's alpha, in dynamic relaxation only
-  long apex_resets_ = 0;
+  long apex_returns_ = 0, small_surface_returns_ = 0;
+  double max_void_ratio_ = 0.0, max_strain_increment_ = 0.0;
   bool damp_all_ = true;              // the damping acts on every particle (gravity stage)
   bool elastic_stage_ = false;        // casm-f on its elastic law (gravity stage)
   std::vector<std::uint8_t> damped_;  // per particle: the scene's damping acts on it

@@ -1,7 +1,6 @@
 // CASM-F through libcasmf (docs/sph-model.md section 8): one integrate call per particle and
 // step, with the temperatures of the step (the library owns the suction and the thermal strain)
-// or a prescribed suction; a failure on a thawed particle whose yield surface has shrunk onto
-// the origin becomes sigma* = 0.
+// or a prescribed suction. A failure stops the run with the particle's state and step.
 #include <sstream>
 #include <stdexcept>
 
@@ -80,14 +79,10 @@ class CasmfMaterial final : public SolidMaterial {
     const StepResult r = model_->integrate(st, in, opt);
     SolidStepOut out;
     out.status = r.status;
-    if (r.status == Status::failed && st.p0 < Mechanics::kApexP0_Pa && in.T_np1 > kZeroCelsius) {
-      // a thawed particle dilated until its yield surface has shrunk onto the origin
-      // (free-surface particles of a thaw flow): sigma* = 0 is then the only admissible stress,
-      // which is the return the library could not reach numerically
-      for (int k = 0; k < 6; ++k) st.sig[k] = 0.0;
-      out.apex_reset = true;
-      return out;
-    }
+    // A thawed, loosened particle (p0* of Pa or less) takes the library's own answer: the apex
+    // when it dilates, the return onto its small surface when it compacts (docs/casmf-model.md,
+    // the return onto a small surface), both with the hardening laws applied.
+    out.small_surface = r.small_surface;
     if (r.status == Status::failed) {
       out.message = describe(st, in);
       return out;

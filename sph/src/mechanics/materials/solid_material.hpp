@@ -25,9 +25,9 @@ struct SolidStepOut {
   Status status = Status::elastic;
   bool fields = false;  // Sr and si below are the law's (elastic: unchanged)
   double Sr = 1.0, si = 0.0;
-  double modulus = NAN;     // with `tangent`: the P-wave modulus of the tangent (Pa)
-  bool apex_reset = false;  // failed on a thawed apex and set to sigma* = 0 (counted)
-  std::string message;      // failed: the state and the step, for the error message
+  double modulus = NAN;        // with `tangent`: the P-wave modulus of the tangent (Pa)
+  bool small_surface = false;  // CASM-F: an LC return onto a small yield surface (counted)
+  std::string message;         // failed: the state and the step, for the error message
 };
 
 class SolidMaterial {
