@@ -128,6 +128,14 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Li
   return done(it.rn < opt.tolerance);
 }
 
+// The regime of the small-surface return: a surface (pc + ps at the trial) below the stiffness
+// floor p_min, i.e. a soil that has lost its preconsolidation (a thawed, loosened point). Larger
+// surfaces keep the failure and the sub-stepping, so that a step that is merely too large is
+// still reported as such (a host then cuts it).
+bool small_surface(const Step& s) {
+  return s.pc_tr + s.ps < s.c.P->p_min;
+}
+
 enum class Pass { consistent, again, ended };  // ended: out holds an apex or failed step
 
 // After one Newton solve: whether its active set (SI mechanism, Rowe corner) is consistent
@@ -149,7 +157,7 @@ Pass check_active_set(Step& s, bool ok, bool hit_q0, double min_P, int iters, do
     if (min_P < 1e-3 && apex_return(s, true, out)) return Pass::ended;
     // A compacting step onto a surface too small for the scaled unknowns: the same residual
     // solved in ln P.
-    if (!small_surface_return(s, out)) out.status = Status::failed;
+    if (!(small_surface(s) && small_surface_return(s, out))) out.status = Status::failed;
     return Pass::ended;
   }
   if (c.si && X[3] < 0.0) {
@@ -198,7 +206,7 @@ void lc_return(Step& s, StepResult& out) {
   // no consistent active set in six passes (the Rowe corner switching back and forth), or a
   // solution with a negative multiplier: not an answer of the model
   if (!consistent || !(X[2] >= 0.0) || !(E.R > 0.0)) {
-    if (!small_surface_return(s, out)) out.status = Status::failed;
+    if (!(small_surface(s) && small_surface_return(s, out))) out.status = Status::failed;
     return;
   }
   finish(s, X, E, full, Status::plastic, out);
