@@ -128,6 +128,14 @@ bool newton(const Ctx& c, double* X, const IntegrateOptions& opt, int& iters, Li
   return done(it.rn < opt.tolerance);
 }
 
+// The regime of the small-surface return: a surface (pc + ps at the trial) below the stiffness
+// floor p_min, i.e. a soil that has lost its preconsolidation (a thawed, loosened point). Larger
+// surfaces keep the failure and the sub-stepping, so that a step that is merely too large is
+// still reported as such (a host then cuts it).
+bool small_surface(const Step& s) {
+  return s.pc_tr + s.ps < s.c.P->p_min;
+}
+
 enum class Pass { consistent, again, ended };  // ended: out holds an apex or failed step
 
 // After one Newton solve: whether its active set (SI mechanism, Rowe corner) is consistent
@@ -143,10 +151,13 @@ Pass check_active_set(Step& s, bool ok, bool hit_q0, double min_P, int iters, do
     return Pass::again;
   }
   if (!ok) {
+    out.iterations = iters;
     // Newton driven towards P = 0: the step collapses onto the apex (for example, segregation
     // heave unloading a lightly stressed, dilating sample).
-    if (!(min_P < 1e-3 && apex_return(s, true, out))) out.status = Status::failed;
-    out.iterations = iters;
+    if (min_P < 1e-3 && apex_return(s, true, out)) return Pass::ended;
+    // A compacting step onto a surface too small for the scaled unknowns: the same residual
+    // solved in ln P.
+    if (!(small_surface(s) && small_surface_return(s, out))) out.status = Status::failed;
     return Pass::ended;
   }
   if (c.si && X[3] < 0.0) {
@@ -183,16 +194,19 @@ void lc_return(Step& s, StepResult& out) {
   double X[4] = {s.el_p / c.pref, s.q_tr / c.pref, 0.0, s.dls0};
   const double X_tr[4] = {X[0], X[1], X[2], X[3]};
   Linearised E;
-  for (int pass = 0; pass < 6; ++pass) {
+  bool consistent = false;
+  for (int pass = 0; pass < 6 && !consistent; ++pass) {
     bool hit_q0 = false;
     const bool ok = newton(c, X, *s.opt, iters, E, min_P, hit_q0, &full);
     const Pass next = check_active_set(s, ok, hit_q0, min_P, iters, X, X_tr, E, out);
     if (next == Pass::ended) return;
-    if (next == Pass::consistent) break;
+    consistent = next == Pass::consistent;
   }
   out.iterations = iters;
-  if (!(X[2] >= 0.0) || !(E.R > 0.0)) {
-    out.status = Status::failed;
+  // no consistent active set in six passes (the Rowe corner switching back and forth), or a
+  // solution with a negative multiplier: not an answer of the model
+  if (!consistent || !(X[2] >= 0.0) || !(E.R > 0.0)) {
+    if (!(small_surface(s) && small_surface_return(s, out))) out.status = Status::failed;
     return;
   }
   finish(s, X, E, full, Status::plastic, out);
