@@ -149,10 +149,13 @@ std::string summary_json(const Model& m, const RunResult& res, const json& prove
   j["time_per_step_s"] = res.steps ? res.wall_s / res.steps : 0.0;
   j["particle_steps_per_second"] =
       res.wall_s > 0 ? double(res.steps) * m.P().n_real / res.wall_s : 0.0;
+  const double dE = res.energy_final - res.energy_initial;
   j["energy"] = {{"initial_J_per_m", res.energy_initial},
                  {"final_J_per_m", res.energy_final},
-                 {"relative_change", (res.energy_final - res.energy_initial) /
-                                         std::max(1e-300, std::abs(res.energy_initial))}};
+                 {"change_J_per_m", dE}};
+  // relative to the initial energy; null where that is zero (no scale to divide by)
+  j["energy"]["relative_change"] =
+      res.energy_initial != 0.0 ? json(dE / std::abs(res.energy_initial)) : json(nullptr);
   if (m.hydro) j["hydraulic"] = hydraulic_section(m);
   if (m.mech) j["coupled"] = coupled_section(m, res);
   for (const auto& [pointer, text] : res.summary_sections)
