@@ -5,7 +5,7 @@ file(GLOB CASMF_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cm
 # The report of `casmf reproduce` / `casmf verify` (also linked by tests/app).
 add_library(casmf_report STATIC case_report.cpp report_figures.cpp report_pages.cpp)
 target_include_directories(casmf_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-add_executable(casmf_cli main.cpp cli.cpp cases_table.cpp bench_scene.cpp ${CASMF_COMMAND_SOURCES})
+add_executable(casmf_cli main.cpp cli.cpp cases_table.cpp bench_scene.cpp verify_scene.cpp ${CASMF_COMMAND_SOURCES})
 set_target_properties(casmf_cli PROPERTIES OUTPUT_NAME casmf)
 target_include_directories(casmf_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(casmf_cli PRIVATE casmf_report casmf casmf_json casmf_driver casmf_calibration casmf_sph

@@ -14,6 +14,7 @@
 #include "casmf/sph/verification/thaw_column_check.hpp"
 #include "cli.hpp"
 #include "sph_figures.hpp"
+#include "verify_scene.hpp"
 
 namespace casmf::cli {
 namespace {
@@ -124,24 +125,10 @@ std::vector<CaseRow> sph_thaw_columns(const std::string& out_dir, bool quick) {
             : std::vector<const char*>{"thaw_consolidation_r03", "thaw_consolidation_r1",
                                        "thaw_consolidation_r3"};
   for (const char* name : names) {
-    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json"));
-    sph::RunOptions ro;
-    ro.progress = false;
-    ro.out_dir = (std::filesystem::path(out_dir) / name).string();
-    sph::RunResult r;
-    try {
-      r = sph::run(*m, ro);
-    } catch (const std::exception& e) {  // a run that stops fails its column, not the others
-      CaseRow row;
-      row.name = std::string("sph: ") + name + " the run stopped";
-      row.error = NAN;
-      row.tolerance = NAN;
-      row.pass = false;
-      row.note = e.what();
-      rows.push_back(row);
-      continue;
-    }
-    const ver::ThawColumnCheck c = ver::check_thaw_column(m->scene, ro.out_dir, alpha);
+    VerifySceneRun run;
+    if (!run_verify_scene(name, out_dir, rows, run)) continue;
+    const sph::Model* m = run.model.get();
+    const ver::ThawColumnCheck c = ver::check_thaw_column(m->scene, run.out_dir, alpha);
     const double R = ver::thaw_column_closed_form(m->scene, alpha).R();
     auto add = [&](const std::string& what, double e, double tol, bool pass, double secs,
                    const std::string& note) {
@@ -149,7 +136,7 @@ std::vector<CaseRow> sph_thaw_columns(const std::string& out_dir, bool quick) {
           std::string("sph: ") + name + " " + what, e, tol, secs, pass,
           "R = " + std::to_string(R) + ", dx = " + std::to_string(m->scene.dx) + " m, " + note));
     };
-    double secs = r.wall_s;
+    double secs = run.result.wall_s;
     for (const ver::ThawSnapshotResult& s : c.snapshots) {
       const std::string at =
           "t = " + std::to_string(s.t) + " s (X = " + std::to_string(s.front_ref) + " m)";

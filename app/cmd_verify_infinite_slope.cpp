@@ -11,6 +11,7 @@
 #include "casmf/sph/simulation.hpp"
 #include "casmf/sph/verification/infinite_slope_check.hpp"
 #include "cli.hpp"
+#include "verify_scene.hpp"
 
 namespace casmf::cli {
 namespace {
@@ -36,19 +37,11 @@ std::vector<CaseRow> sph_infinite_slope(const std::string& out_dir, bool quick) 
                                        "infinite_slope_drained_unstable",
                                        "infinite_slope_r1_stable", "infinite_slope_r1_unstable"};
   for (const char* name : names) {
-    auto m = sph::build_model(sph::load_scene(data_dir() + "/scenes/" + name + ".json"));
-    sph::RunOptions ro;
-    ro.progress = false;
-    ro.out_dir = (std::filesystem::path(out_dir) / name).string();
-    sph::RunResult r;
-    try {
-      r = sph::run(*m, ro);
-    } catch (const std::exception& e) {  // a run that stops fails its strip, not the others
-      rows.push_back(check_row(std::string("sph: ") + name + " the run stopped", NAN, NAN, 0.0,
-                               false, e.what()));
-      continue;
-    }
-    const ver::InfiniteSlopeCheck c = ver::check_infinite_slope(m->scene, ro.out_dir, alpha);
+    VerifySceneRun run;
+    if (!run_verify_scene(name, out_dir, rows, run)) continue;
+    const sph::Model* m = run.model.get();
+    const sph::RunResult& r = run.result;
+    const ver::InfiniteSlopeCheck c = ver::check_infinite_slope(m->scene, run.out_dir, alpha);
     // stable: the error is the count of unsettled steps (tolerance: none, 0.5 for the check);
     // unstable: the first unsettled time over the deadline (passes at <= 1)
     if (c.expect_stable)
